@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
-use trackdyn::scenario::{self, FastsimEvaluationKind, LoadedScenario, Positive};
+use trackdyn::scenario::{self, FastsimEvaluationKind, IntegratorKind, LoadedScenario, Positive};
 use trackdyn::sim::build;
 use trackdyn::sim::run::{self, Observer, RunError, Sample, System};
 use trackdyn::vehicle::GRAVITY_M_S2;
@@ -157,6 +157,55 @@ fn halving_the_time_step_changes_peak_and_mean_wheel_forces_by_less_than_1_perce
     );
 }
 
+/// The shipped moving-mass scenarios advance the track units and the spins
+/// implicitly at 5e-4 s; Zhai's explicit method for every DOF at the
+/// paper's 1e-4 s step (DESIGN §2, the paper's step) is the reference the
+/// scheme must reproduce: peak and mean wheel forces within 1 % through the
+/// curve entry (0.17 % at most today).
+#[test]
+fn implicit_track_units_reproduce_the_explicit_method_at_the_papers_step() {
+    let implicit = curve_entry();
+    let run = implicit.scenario.run.as_ref().unwrap();
+    assert_eq!(run.integrator, IntegratorKind::ImplicitMovingMass);
+    assert_eq!(run.time_step_s.get(), 5e-4);
+    let mut explicit = implicit.clone();
+    let run = explicit.scenario.run.as_mut().unwrap();
+    run.integrator = IntegratorKind::Explicit;
+    run.time_step_s = Positive(1e-4);
+    assert_wheel_forces_agree(
+        &run_collect(&implicit),
+        &run_collect(&explicit),
+        0.01,
+        "implicit at 5e-4 s vs explicit at 1e-4 s",
+    );
+}
+
+/// Zhai's explicit method cannot take the implicit scheme's step: the rail
+/// masses on their pads and Hertz springs hold it below 2.53e-4 s, and the
+/// run is refused naming a rail mass. With the units implicit, the bound is
+/// a vehicle DOF's.
+#[test]
+fn the_stability_bound_leaves_out_the_implicit_dofs() {
+    let implicit = load("straight_80kmh_moving_mass.json");
+    let mut setup = build::build(&implicit).unwrap();
+    let start = run::prepare(&mut setup).unwrap();
+    let (omega, dof) = start.equilibrium.omega_max_bound_rad_s;
+    assert!(dof < setup.system.vehicle().dof_count(), "{dof}");
+    assert!(2.0 / omega > 1e-3, "{omega} rad/s");
+    let mut explicit = implicit.clone();
+    explicit.scenario.run.as_mut().unwrap().integrator = IntegratorKind::Explicit;
+    let mut setup = build::build(&explicit).unwrap();
+    match run::prepare(&mut setup).unwrap_err() {
+        RunError::TimeStepTooLarge {
+            dof, omega_rad_s, ..
+        } => {
+            assert!(dof.contains("rail"), "{dof}");
+            assert!(omega_rad_s > 7000.0, "{omega_rad_s}");
+        }
+        other => panic!("expected the stability limit, got {other}"),
+    }
+}
+
 /// The shipped curve interpolates FASTSIM in its table; FASTSIM evaluated
 /// for every contact on the same grid gives the same wheel forces to within
 /// what the halving of the step may change (1 %): a table wired wrongly (a
@@ -272,7 +321,7 @@ fn a_time_step_beyond_the_stability_limit_is_refused_before_any_file_is_written(
     let mut doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&scenario).unwrap()).unwrap();
     doc["run"]["time_step_s"] = serde_json::json!(5e-4);
-    doc["run"]["recording_rate_hz"] = serde_json::json!(500.0);
+    doc["run"]["integrator"] = serde_json::json!("explicit");
     std::fs::write(&scenario, doc.to_string()).unwrap();
     let out = dir.path().join("out.mcap");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_trackdyn"))

@@ -111,7 +111,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .model_entry("dofs", dofs)
         .model_entry("vehicle_dofs", setup.system.vehicle().dof_count())
         .model_entry("time_step_s", setup.run.time_step_s.get())
-        .model_entry("integrator", "Zhai explicit two-step, psi = phi = 0.5")
+        .model_entry("integrator", setup.run.integrator.description())
         .model_entry("recording_rate_hz", setup.run.recording_rate_hz.get())
         .model_entry(
             "normal_contact",
@@ -126,7 +126,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let start = run::prepare(&mut setup).map_err(|e| -> anyhow::Error {
         let message = format!("{}: {e}", args.scenario.display());
         match e {
-            RunError::TimeStepTooLarge { .. } => InputError::new(message).into(),
+            RunError::TimeStepTooLarge { .. } | RunError::TimeStepTooLargeForDamping { .. } => {
+                InputError::new(message).into()
+            }
             _ => anyhow::anyhow!(message),
         }
     })?;
@@ -196,7 +198,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 partial.display()
             );
             return Err(match e {
-                RunError::TimeStepTooLarge { .. } => InputError::new(message).into(),
+                RunError::TimeStepTooLarge { .. } | RunError::TimeStepTooLargeForDamping { .. } => {
+                    InputError::new(message).into()
+                }
                 _ => anyhow::anyhow!(message),
             });
         }

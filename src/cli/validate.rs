@@ -144,11 +144,12 @@ fn describe_run(t: &mut String, loaded: &trackdyn::scenario::LoadedScenario) -> 
     );
     let _ = writeln!(
         t,
-        "run: {} m/s from s = {} m for {} s, step {} s, {} steps, recording at {} Hz; {} DOFs in all",
+        "run: {} m/s from s = {} m for {} s, step {} s ({}), {} steps, recording at {} Hz; {} DOFs in all",
         run.speed_m_s.get(),
         run.start_s_m.get(),
         run.duration_s.get(),
         run.time_step_s.get(),
+        run.integrator.description(),
         (run.duration_s.get() / run.time_step_s.get()).round(),
         run.recording_rate_hz.get(),
         trackdyn::solver::integrator::Dynamics::dof_count(&setup.system)

@@ -157,6 +157,31 @@ pub enum FastsimEvaluationKind {
     Table,
 }
 
+/// The time integration scheme of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorKind {
+    /// Zhai's explicit two-step method for every DOF.
+    #[default]
+    Explicit,
+    /// Moving-mass track only: Zhai's method for the vehicle, the
+    /// trapezoidal rule (implicit, one Newton solve per unit) for the track
+    /// units under the wheelsets.
+    ImplicitMovingMass,
+}
+
+impl IntegratorKind {
+    /// The scheme as the recording's `model` metadata names it.
+    pub fn description(self) -> &'static str {
+        match self {
+            IntegratorKind::Explicit => "Zhai explicit two-step, psi = phi = 0.5",
+            IntegratorKind::ImplicitMovingMass => {
+                "Zhai explicit two-step (psi = phi = 0.5) for the vehicle, trapezoidal rule for the moving-mass units"
+            }
+        }
+    }
+}
+
 fn default_grid() -> CountAtLeast<1> {
     CountAtLeast(16)
 }
@@ -173,6 +198,12 @@ pub struct RunSpec {
     pub duration_s: Positive,
     /// Fixed integration step.
     pub time_step_s: Positive,
+    /// How the step advances the DOFs: Zhai's explicit method for all
+    /// (`explicit`), or, on the moving-mass track, Zhai's for the vehicle and
+    /// the trapezoidal rule for the track units (`implicit_moving_mass`,
+    /// which lifts the rail masses' stability limit).
+    #[serde(default)]
+    pub integrator: IntegratorKind,
     /// Samples recorded per second of simulated time.
     #[serde(default = "default_recording_rate")]
     pub recording_rate_hz: Positive,

@@ -10,8 +10,8 @@ use crate::contact::geometry::{ContactGeometry, TableGrid, WheelsetDimensions};
 use crate::contact::hertz::{CombinedMaterial, LinearNormalSpring, NormalModel};
 use crate::contact::profile::{Profile, ProfileKind};
 use crate::scenario::{
-    parse_inclination, AlignmentSegment, ContactSpec, CurveDirection, LoadedScenario, RunSpec,
-    SegmentKind, Track,
+    parse_inclination, AlignmentSegment, ContactSpec, CurveDirection, IntegratorKind,
+    LoadedScenario, RunSpec, SegmentKind, Track,
 };
 use crate::track::alignment::{Alignment, Segment};
 use crate::track::moving_mass::MovingMassParams;
@@ -237,6 +237,13 @@ pub fn build(loaded: &LoadedScenario) -> Result<RunSetup, InputError> {
     let model = wheel_rail_model(contact, rails, r0);
     let speed = run.speed_m_s.get();
     let start = run.start_s_m.get();
+    if run.integrator == IntegratorKind::ImplicitMovingMass
+        && !matches!(sc.track, Track::MovingMass(_))
+    {
+        return Err(InputError::new(format!(
+            "{file}: run.integrator = \"implicit_moving_mass\": needs track.model = \"moving_mass\"; the flexible track allows \"explicit\""
+        )));
+    }
     let track = match &sc.track {
         Track::MovingMass(track) => track,
         Track::DiscreteTurnout(spec) => {
@@ -327,7 +334,10 @@ pub fn build(loaded: &LoadedScenario) -> Result<RunSetup, InputError> {
         wall_stiffness_n_per_m: track.lateral_wall.stiffness_n_per_m.get(),
         wall_damping_n_s_per_m: track.lateral_wall.damping_n_s_per_m.get(),
     };
-    let system = MovingMassSystem::new(vehicle, route, unit, model, speed, start);
+    let mut system = MovingMassSystem::new(vehicle, route, unit, model, speed, start);
+    if run.integrator == IntegratorKind::ImplicitMovingMass {
+        system = system.with_implicit_units();
+    }
     Ok(RunSetup {
         system: System::MovingMass(Box::new(system)),
         run,

@@ -44,8 +44,14 @@ pub struct Equilibrium {
     pub residual: f64,
     /// Gershgorin bound on the highest natural angular frequency at the
     /// equilibrium, `max_i sqrt(Σ_j |K_ij| / sqrt(m_i m_j))` from the last
-    /// Jacobian [rad/s], and the DOF that attains it.
+    /// Jacobian [rad/s], and the DOF that attains it, over the DOFs the
+    /// explicit scheme advances (those a system integrates implicitly held).
     pub omega_max_bound_rad_s: (f64, usize),
+    /// Gershgorin bound on the largest decay rate `λ = c / m` among the
+    /// rate unknowns (the spins, damped by the longitudinal creep forces),
+    /// `max_i Σ_j |C_ij| / sqrt(m_i m_j)` over them [1/s], and the DOF that
+    /// attains it: the explicit scheme's velocity update needs `λ Δt < 1`.
+    pub rate_decay_bound_1_per_s: (f64, usize),
 }
 
 /// How the Jacobian of the static solve is formed.
@@ -110,11 +116,17 @@ pub fn solve<D: Dynamics>(
     // same eigenvalues ω²: max_i sqrt(Σ_j |K_ij| / sqrt(m_i m_j)) over the
     // position columns. Much tighter than the discs of M⁻¹ K itself where
     // light DOFs (a rail mass's pitch) couple to heavy ones.
+    // DOFs the system integrates implicitly are held: the explicit scheme's
+    // limit is that of the others alone.
+    let implicit: Vec<bool> = (0..n).map(|i| system.is_implicit(i)).collect();
     let bound = |jac: &Csc| {
         let mut row_sum = vec![0.0f64; n];
-        for col in (0..n).filter(|&j| !is_rate[j]) {
+        for col in (0..n).filter(|&j| !is_rate[j] && !implicit[j]) {
             for k in jac.col_ptr[col]..jac.col_ptr[col + 1] {
                 let row = jac.row_idx[k];
+                if implicit[row] {
+                    continue;
+                }
                 row_sum[row] += jac.values[k].abs() / (mass[row] * mass[col]).sqrt();
             }
         }
@@ -129,6 +141,24 @@ pub fn solve<D: Dynamics>(
                     (best, at)
                 }
             })
+    };
+    // The rate columns of the Jacobian hold the damping −∂F/∂v of the rate
+    // unknowns.
+    let decay_bound = |jac: &Csc| {
+        let mut best = (0.0f64, 0usize);
+        for col in (0..n).filter(|&j| is_rate[j] && !implicit[j]) {
+            let mut sum = 0.0;
+            for k in jac.col_ptr[col]..jac.col_ptr[col + 1] {
+                let row = jac.row_idx[k];
+                if is_rate[row] && !implicit[row] {
+                    sum += jac.values[k].abs() / (mass[row] * mass[col]).sqrt();
+                }
+            }
+            if sum > best.0 {
+                best = (sum, col);
+            }
+        }
+        best
     };
     // Converged also when every remaining force would move its own DOF by
     // less than this through the DOF's own stiffness: the contact tables
@@ -184,6 +214,7 @@ pub fn solve<D: Dynamics>(
                 iterations: iteration,
                 residual: res,
                 omega_max_bound_rad_s: bound(&jac),
+                rate_decay_bound_1_per_s: decay_bound(&jac),
             });
         }
         if iteration == max_iterations {

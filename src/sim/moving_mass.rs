@@ -4,9 +4,48 @@
 //! each wheelset. The units travel with their wheelsets; the wheel forces act
 //! on their rail masses (vertical) and sleeper (lateral). Gravity acts on
 //! the track masses too, so ballast forces include the track's own weight.
+//!
+//! # Implicit units
+//!
+//! A rail mass (36 kg) between its railpad and the Hertz spring of its
+//! wheel is the system's fastest mode, some 7000–7900 rad/s: it alone holds
+//! Zhai's explicit step below 2.5e-4 s, while the vehicle's own modes
+//! (wheelset on the Hertz springs, about 1300 rad/s) would allow 1.5e-3 s.
+//! With [`MovingMassSystem::with_implicit_units`] the units are integrated
+//! by the trapezoidal rule (Newmark, β = ¼, γ = ½, unconditionally stable)
+//! and the vehicle by Zhai's method, still with one force evaluation a step:
+//!
+//! - the force evaluation at the step's start gives every DOF its
+//!   acceleration `a_n`; Zhai's formula then gives the vehicle its new
+//!   position and velocity;
+//! - each unit's new acceleration `a*` solves `M a* = F(x_n+1, v_n+1)` with
+//!   `x_n+1 = x_n + h v_n + h²/4 (a_n + a*)`, `v_n+1 = v_n + h/2 (a_n + a*)`
+//!   (Newton's method on the unit's 5 DOFs). The unit's own springs and
+//!   dampers are linear and enter exactly. The wheel forces on the unit are
+//!   predicted from the step's evaluation: each contact point keeps its
+//!   geometry (angle, position, curvatures), its normal force follows its
+//!   own law `N ∝ δᵉ` as the penetration changes with the wheelset's new
+//!   pose and the rail's, and its lateral creep force changes with the
+//!   slip velocity through Kalker's linear coefficient (an upper bound of
+//!   FASTSIM's slope: an overestimated slope damps, an underestimated one
+//!   would not);
+//! - the next step's evaluation then takes the true forces at the new
+//!   state, so the prediction's error does not accumulate.
+//!
+//! The wheelsets' spin perturbations are advanced by the trapezoidal rule
+//! too: the longitudinal creep forces damp them at up to 2000 1/s, and
+//! Zhai's velocity update (Adams–Bashforth) would need `λ Δt < 1`. Their
+//! damping is Kalker's linear one, again an upper bound of the slope.
+//!
+//! The stability limit is then the vehicle's with the units and spins held
+//! (the Gershgorin bounds of [`crate::sim::equilibrium`] over the explicit
+//! DOFs). Which step is accurate is the halving test's to show
+//! (`tests/run_scenarios.rs`).
 
 use crate::contact::geometry::Side;
-use crate::solver::integrator::Dynamics;
+use nalgebra::{SMatrix, SVector};
+
+use crate::solver::integrator::{Dynamics, ImplicitStep};
 use crate::track::alignment::Alignment;
 use crate::track::moving_mass::{self as mm, MovingMassParams, UnitForces, DOFS_PER_UNIT};
 use crate::vehicle::{slot, Vehicle, GRAVITY_M_S2, WHEELSETS};
@@ -38,6 +77,52 @@ pub struct MovingMassSystem {
     /// The first contact failure of an evaluation, if any.
     pub contact_error: Option<ContactError>,
     contact_memory: ContactMemory,
+    /// The units' stiffness and damping matrices when they are integrated
+    /// implicitly (module docs); `None`: Zhai's method for every DOF.
+    implicit_units: Option<UnitMatrices>,
+    /// Each wheelset's spin DOF.
+    spin_dofs: [Option<usize>; 4],
+}
+
+/// A unit's linear stiffness and damping, `F = −K u − C v`.
+#[derive(Debug, Clone, Copy)]
+struct UnitMatrices {
+    stiffness: Matrix5,
+    damping: Matrix5,
+}
+
+type Matrix5 = SMatrix<f64, DOFS_PER_UNIT, DOFS_PER_UNIT>;
+type Vector5 = SVector<f64, DOFS_PER_UNIT>;
+
+/// Newton on a unit's accelerations stops when the last correction moves
+/// its DOFs by less than this over the step [m or rad]: five orders below
+/// a Hertz approach (tens of µm).
+const IMPLICIT_TOLERANCE_M: f64 = 1e-12;
+
+/// Newton iterations at most per unit and step (two or three suffice; the
+/// solve is smooth and starts from the step's acceleration).
+const IMPLICIT_MAX_ITERATIONS: usize = 20;
+
+impl UnitMatrices {
+    /// The matrices of `unit`, column by column from its (linear,
+    /// homogeneous) forces.
+    fn of(unit: &MovingMassParams) -> Self {
+        let mut stiffness = Matrix5::zeros();
+        let mut damping = Matrix5::zeros();
+        let zero = [0.0; DOFS_PER_UNIT];
+        for j in 0..DOFS_PER_UNIT {
+            let mut e = [0.0; DOFS_PER_UNIT];
+            e[j] = 1.0;
+            let (mut fk, mut fc) = ([0.0; DOFS_PER_UNIT], [0.0; DOFS_PER_UNIT]);
+            unit.add_forces(&e, &zero, &mut fk);
+            unit.add_forces(&zero, &e, &mut fc);
+            for i in 0..DOFS_PER_UNIT {
+                stiffness[(i, j)] = -fk[i];
+                damping[(i, j)] = -fc[i];
+            }
+        }
+        Self { stiffness, damping }
+    }
 }
 
 impl MovingMassSystem {
@@ -55,6 +140,7 @@ impl MovingMassSystem {
             mass.extend_from_slice(&unit.mass_diagonal());
         }
         let contact_memory = ContactMemory::new(&contact);
+        let vehicle_spins = WHEELSETS.map(|w| vehicle.dof(w, slot::PITCH));
         Self {
             vehicle,
             alignment,
@@ -67,7 +153,20 @@ impl MovingMassSystem {
             units: [UnitForces::default(); 4],
             contact_error: None,
             contact_memory,
+            implicit_units: None,
+            spin_dofs: vehicle_spins,
         }
+    }
+
+    /// The same system with its units integrated implicitly (module docs).
+    pub fn with_implicit_units(mut self) -> Self {
+        self.implicit_units = Some(UnitMatrices::of(&self.unit));
+        self
+    }
+
+    /// Whether the units are integrated implicitly.
+    pub fn implicit_units(&self) -> bool {
+        self.implicit_units.is_some()
     }
 
     /// First DOF of the unit under wheelset `i` (0-based).
@@ -183,5 +282,172 @@ impl Dynamics for MovingMassSystem {
             unit_force[mm::RAIL_RIGHT_Z] -= self.unit.rail_mass_kg * GRAVITY_M_S2;
             unit_force[mm::SLEEPER_Z] -= self.unit.sleeper_mass_kg * GRAVITY_M_S2;
         }
+    }
+
+    fn is_implicit(&self, dof: usize) -> bool {
+        self.implicit_units.is_some()
+            && (dof >= self.vehicle.dof_count() || self.spin_dofs.contains(&Some(dof)))
+    }
+
+    fn has_implicit_dofs(&self) -> bool {
+        self.implicit_units.is_some()
+    }
+
+    fn advance_implicit(&mut self, mut step: ImplicitStep<'_>) {
+        let Some(matrices) = self.implicit_units else {
+            return;
+        };
+        for i in 0..WHEELSETS.len() {
+            self.advance_unit(i, &matrices, &mut step);
+            self.advance_spin(i, &mut step);
+        }
+    }
+}
+
+impl MovingMassSystem {
+    /// The trapezoidal step of wheelset `i`'s spin perturbation: its
+    /// velocity decays through the longitudinal creep forces at
+    /// `λ = Σ c₁₁ r² / I` (Kalker's linear slope, an upper bound), up to
+    /// 2000 1/s, which would hold Zhai's explicit velocity update to steps
+    /// below `1 / λ` (module docs).
+    fn advance_spin(&self, i: usize, step: &mut ImplicitStep<'_>) {
+        let h = step.step_s;
+        let Some(d) = self.spin_dofs[i] else {
+            return;
+        };
+        let damping: f64 = self.wheels[i]
+            .iter()
+            .flat_map(|w| w.points[..w.count].iter())
+            .map(|p| p.longitudinal_creep_damping_n_s_per_m * p.rolling_radius_m.powi(2))
+            .sum();
+        let rate = damping / self.mass[d];
+        // v' = v + h/2 (a + a*), a* = a − λ (v' − v).
+        let dv = h * step.a_old[d] / (1.0 + 0.5 * h * rate);
+        step.v[d] = step.v_old[d] + dv;
+        step.x[d] = step.x_old[d] + h * step.v_old[d] + 0.5 * h * dv;
+    }
+
+    /// The trapezoidal step of unit `i` (module docs).
+    fn advance_unit(&self, i: usize, matrices: &UnitMatrices, step: &mut ImplicitStep<'_>) {
+        let h = step.step_s;
+        let o = self.unit_offset(i);
+        let unit = |s: &[f64]| Vector5::from_column_slice(&s[o..o + DOFS_PER_UNIT]);
+        let (x_n, v_n, a_n) = (unit(step.x_old), unit(step.v_old), unit(step.a_old));
+        let mass = Vector5::from(self.unit.mass_diagonal());
+        // The wheelset's motion over the step, from Zhai's formula.
+        let w = WHEELSETS[i];
+        let dof = |s: usize| self.vehicle.dof(w, s).expect("wheelset DOF");
+        let change = |x: &[f64], old: &[f64], s: usize| x[dof(s)] - old[dof(s)];
+        let dx_w = [slot::Y, slot::Z, slot::ROLL, slot::YAW].map(|s| change(step.x, step.x_old, s));
+        let dv_w = [slot::Y, slot::Z, slot::ROLL].map(|s| change(step.v, step.v_old, s));
+        let mut a = a_n;
+        for _ in 0..IMPLICIT_MAX_ITERATIONS {
+            let dx = v_n * h + (a_n + a) * (0.25 * h * h);
+            let dv = (a_n + a) * (0.5 * h);
+            // Residual M (a − a_n) − ΔF and its Jacobian.
+            let mut residual =
+                mass.component_mul(&(a - a_n)) + matrices.stiffness * dx + matrices.damping * dv;
+            let mut jacobian = Matrix5::from_diagonal(&mass)
+                + matrices.stiffness * (0.25 * h * h)
+                + matrices.damping * (0.5 * h);
+            for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+                let rail_z = if k == 0 {
+                    mm::RAIL_LEFT_Z
+                } else {
+                    mm::RAIL_RIGHT_Z
+                };
+                let rows = [mm::SLEEPER_Y, rail_z];
+                let s = side.sign();
+                for p in self.wheels[i][k].points[..self.wheels[i][k].count].iter() {
+                    if p.normal_force_n <= 0.0 || p.penetration_m <= 0.0 {
+                        continue;
+                    }
+                    let (sin_d, cos_d) = p.contact_angle_rad.sin_cos();
+                    // Normal into the wheel and in-plane lateral direction,
+                    // (y, z) components (see `wheel_rail`).
+                    let n = [-s * sin_d, cos_d];
+                    let t = [cos_d, s * sin_d];
+                    let r_c = p.rolling_radius_m;
+                    let wheel_d = [dx_w[0] + r_c * dx_w[2], dx_w[1] + p.lateral_arm_m * dx_w[2]];
+                    let wheel_v = [
+                        dv_w[0] + r_c * dv_w[2] - self.speed_m_s * dx_w[3],
+                        dv_w[1] + p.lateral_arm_m * dv_w[2],
+                    ];
+                    let rel_d = [wheel_d[0] - dx[rows[0]], wheel_d[1] - dx[rows[1]]];
+                    let rel_v = [wheel_v[0] - dv[rows[0]], wheel_v[1] - dv[rows[1]]];
+                    let penetration = p.penetration_m - (n[0] * rel_d[0] + n[1] * rel_d[1]);
+                    let e = p.normal_force_exponent;
+                    let (normal, normal_stiffness) = if penetration > 0.0 {
+                        let f = p.normal_force_n * (penetration / p.penetration_m).powf(e);
+                        (f, e * f / penetration)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let c_t = p.lateral_creep_damping_n_s_per_m;
+                    let slip = t[0] * rel_v[0] + t[1] * rel_v[1];
+                    for r in 0..2 {
+                        // Change of the force on the rail.
+                        let df = -(normal - p.normal_force_n) * n[r] + c_t * slip * t[r];
+                        residual[rows[r]] -= df;
+                        for q in 0..2 {
+                            jacobian[(rows[r], rows[q])] +=
+                                0.25 * h * h * normal_stiffness * n[r] * n[q]
+                                    + 0.5 * h * c_t * t[r] * t[q];
+                        }
+                    }
+                }
+            }
+            let Some(correction) = jacobian
+                .cholesky()
+                .map(|c| c.solve(&residual))
+                .or_else(|| jacobian.lu().solve(&residual))
+            else {
+                break;
+            };
+            a -= correction;
+            if correction.amax() * h * h < IMPLICIT_TOLERANCE_M {
+                break;
+            }
+        }
+        let x_new = x_n + v_n * h + (a_n + a) * (0.25 * h * h);
+        let v_new = v_n + (a_n + a) * (0.5 * h);
+        step.x[o..o + DOFS_PER_UNIT].copy_from_slice(x_new.as_slice());
+        step.v[o..o + DOFS_PER_UNIT].copy_from_slice(v_new.as_slice());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The unit's matrices hold its springs: a railpad between each rail
+    /// mass and the sleeper, the two ballast springs under the sleeper, the
+    /// wall on its lateral DOF; symmetric, as the elements are.
+    #[test]
+    fn unit_matrices_are_the_units_springs_and_dampers() {
+        let unit = MovingMassParams {
+            rail_mass_kg: 36.0,
+            sleeper_mass_kg: 380.0,
+            sleeper_roll_inertia_kg_m2: 155.09,
+            rail_seat_y_m: [0.7535, -0.7535],
+            railpad_stiffness_n_per_m: 300e6,
+            railpad_damping_n_s_per_m: 50e3,
+            ballast_y_m: [0.95, -0.95],
+            ballast_stiffness_n_per_m: 140e6,
+            ballast_damping_n_s_per_m: 60e3,
+            wall_stiffness_n_per_m: 30e6,
+            wall_damping_n_s_per_m: 270e3,
+        };
+        let m = UnitMatrices::of(&unit);
+        let k = &m.stiffness;
+        assert_eq!(k[(mm::RAIL_LEFT_Z, mm::RAIL_LEFT_Z)], 300e6);
+        assert_eq!(k[(mm::RAIL_LEFT_Z, mm::SLEEPER_Z)], -300e6);
+        assert_eq!(k[(mm::SLEEPER_Z, mm::SLEEPER_Z)], 2.0 * 300e6 + 2.0 * 140e6);
+        assert_eq!(k[(mm::SLEEPER_Y, mm::SLEEPER_Y)], 30e6);
+        assert_eq!(m.damping[(mm::SLEEPER_Y, mm::SLEEPER_Y)], 270e3);
+        let roll = 2.0 * 300e6 * 0.7535f64.powi(2) + 2.0 * 140e6 * 0.95f64.powi(2);
+        assert!((k[(mm::SLEEPER_ROLL, mm::SLEEPER_ROLL)] - roll).abs() < 1e-6 * roll);
+        assert!((k - k.transpose()).amax() < 1e-6);
+        assert!((m.damping - m.damping.transpose()).amax() < 1e-9);
     }
 }

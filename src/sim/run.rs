@@ -135,6 +135,27 @@ impl Dynamics for System {
             System::Coupled(s) => s.forces(t_s, x, v, force),
         }
     }
+
+    fn is_implicit(&self, dof: usize) -> bool {
+        match self {
+            System::MovingMass(s) => s.is_implicit(dof),
+            System::Coupled(s) => s.is_implicit(dof),
+        }
+    }
+
+    fn has_implicit_dofs(&self) -> bool {
+        match self {
+            System::MovingMass(s) => s.has_implicit_dofs(),
+            System::Coupled(s) => s.has_implicit_dofs(),
+        }
+    }
+
+    fn advance_implicit(&mut self, step: crate::solver::integrator::ImplicitStep<'_>) {
+        match self {
+            System::MovingMass(s) => s.advance_implicit(step),
+            System::Coupled(s) => s.advance_implicit(step),
+        }
+    }
 }
 
 /// A sample of the running simulation, handed to an [`Observer`].
@@ -210,6 +231,19 @@ pub enum RunError {
         dof: String,
         /// Its frequency bound.
         omega_rad_s: f64,
+        /// The largest stable step.
+        limit_s: f64,
+    },
+    /// The time step exceeds the explicit velocity update's limit for a
+    /// strongly damped rate unknown.
+    #[error("run.time_step_s = {time_step_s}: too large for stability: {dof} decays at up to {rate_1_per_s:.0} 1/s (its creep damping), so the step must be below {limit_s:.3e} s")]
+    TimeStepTooLargeForDamping {
+        /// The step given.
+        time_step_s: f64,
+        /// The most strongly damped DOF.
+        dof: String,
+        /// Its decay-rate bound [1/s].
+        rate_1_per_s: f64,
         /// The largest stable step.
         limit_s: f64,
     },
@@ -310,6 +344,16 @@ pub fn prepare(setup: &mut RunSetup) -> Result<Start, RunError> {
             time_step_s: dt,
             dof: system.dof_name(stiffest),
             omega_rad_s: omega,
+            limit_s: limit,
+        });
+    }
+    let (rate, damped) = eq.rate_decay_bound_1_per_s;
+    let limit = crate::solver::integrator::stable_damped_step_limit_s(rate);
+    if dt >= limit {
+        return Err(RunError::TimeStepTooLargeForDamping {
+            time_step_s: dt,
+            dof: system.dof_name(damped),
+            rate_1_per_s: rate,
             limit_s: limit,
         });
     }

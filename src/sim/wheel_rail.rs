@@ -270,6 +270,19 @@ pub struct PointResult {
     pub penetration_m: f64,
     /// Frictional power [W].
     pub frictional_power_w: f64,
+    /// Lateral position of the point from the wheelset centre, track frame
+    /// [m] (the lever of the wheelset's roll).
+    pub lateral_arm_m: f64,
+    /// Exponent `e` of the normal force law `N ∝ δᵉ` about this point: 1.5
+    /// (Hertz) or 1 (the linear spring, secant).
+    pub normal_force_exponent: f64,
+    /// Kalker's linear lateral creep damping `G a b C22 / v` [N s/m]: an
+    /// upper bound of the slope of the lateral creep force over the
+    /// lateral slip velocity (FASTSIM saturates below it).
+    pub lateral_creep_damping_n_s_per_m: f64,
+    /// Kalker's linear longitudinal creep damping `G a b C11 / v` [N s/m],
+    /// likewise an upper bound of FASTSIM's slope.
+    pub longitudinal_creep_damping_n_s_per_m: f64,
 }
 
 /// Most contact points in one wheel's forces: two cross sections' worth.
@@ -662,7 +675,7 @@ impl WheelRailModel {
             } else {
                 Creepages::default()
             };
-            let (creep, _) = creep_forces_of_patch(
+            let (creep, coefficients) = creep_forces_of_patch(
                 &patch,
                 &self.material,
                 &creepages,
@@ -670,6 +683,19 @@ impl WheelRailModel {
                 table.as_deref_mut(),
             )
             .map_err(|e| ContactError::Kalker(e.to_string()))?;
+            // Kalker's linear creep force over the slip velocity.
+            let linear_damping = |coefficient: f64| {
+                if v > 0.0 {
+                    weight
+                        * self.material.shear_modulus_pa
+                        * patch.semi_axis_a_m
+                        * patch.semi_axis_b_m
+                        * coefficient
+                        / v
+                } else {
+                    0.0
+                }
+            };
             let f = [
                 creep.longitudinal_force_n,
                 normal_force * n[1] + creep.lateral_force_n * t[1],
@@ -705,6 +731,13 @@ impl WheelRailModel {
                     max_pressure_pa: patch.max_pressure_pa,
                     penetration_m: penetration,
                     frictional_power_w: weight * creep.frictional_power_per_speed_n * v,
+                    lateral_arm_m: y_rel,
+                    normal_force_exponent: match self.normal {
+                        NormalModel::Hertz => 1.5,
+                        NormalModel::Linear(_) => 1.0,
+                    },
+                    lateral_creep_damping_n_s_per_m: linear_damping(coefficients.c22),
+                    longitudinal_creep_damping_n_s_per_m: linear_damping(coefficients.c11),
                 };
                 out.count += 1;
             }

@@ -13,6 +13,17 @@
 //! matrices of the vehicle and of both track models are diagonal. The scheme
 //! is conditionally stable; [`stable_step_limit_s`] gives the bound for the
 //! highest natural frequency.
+//!
+//! # Implicit partition
+//!
+//! A system may advance some of its DOFs itself, implicitly
+//! ([`Dynamics::advance_implicit`]): after Zhai's formula has given every
+//! other DOF its new position and velocity, the system receives the step's
+//! old state, its accelerations and those new values, and overwrites its
+//! implicit DOFs (the moving-mass track's units use the trapezoidal rule,
+//! see [`crate::sim::moving_mass`]). The step then stays one force
+//! evaluation, and its stability limit is that of the explicit DOFs alone,
+//! with the implicit ones held ([`Dynamics::is_implicit`]).
 
 /// A mechanical system `M ẍ = F(t, x, ẋ)` with diagonal `M`.
 pub trait Dynamics {
@@ -22,6 +33,36 @@ pub trait Dynamics {
     fn mass_diagonal(&self) -> &[f64];
     /// Writes all forces at time `t_s` into `force` (overwritten).
     fn forces(&mut self, t_s: f64, x: &[f64], v: &[f64], force: &mut [f64]);
+    /// Whether the system advances DOF `dof` itself (none by default).
+    fn is_implicit(&self, _dof: usize) -> bool {
+        false
+    }
+    /// Whether any DOF is implicit (then [`Self::advance_implicit`] is
+    /// called every step).
+    fn has_implicit_dofs(&self) -> bool {
+        false
+    }
+    /// Overwrites the implicit DOFs of `step.x`, `step.v` with their values
+    /// at the end of the step; the explicit ones are already there. Called
+    /// right after [`Self::forces`] at the step's start.
+    fn advance_implicit(&mut self, _step: ImplicitStep<'_>) {}
+}
+
+/// One step as [`Dynamics::advance_implicit`] sees it.
+#[derive(Debug)]
+pub struct ImplicitStep<'a> {
+    /// The time step [s].
+    pub step_s: f64,
+    /// Positions at the step's start.
+    pub x_old: &'a [f64],
+    /// Velocities at the step's start.
+    pub v_old: &'a [f64],
+    /// Accelerations at the step's start, `M⁻¹ F(x_old, v_old)`.
+    pub a_old: &'a [f64],
+    /// Positions at the step's end: the explicit DOFs' already set.
+    pub x: &'a mut [f64],
+    /// Velocities at the step's end: the explicit DOFs' already set.
+    pub v: &'a mut [f64],
 }
 
 /// The state of a run and the integrator's memory of the last acceleration.
@@ -34,6 +75,9 @@ pub struct Zhai {
     force: Vec<f64>,
     acceleration: Vec<f64>,
     previous_acceleration: Vec<f64>,
+    /// The state at the last step's start, for systems with implicit DOFs.
+    x_old: Vec<f64>,
+    v_old: Vec<f64>,
     steps_taken: u64,
 }
 
@@ -48,6 +92,18 @@ pub fn stable_step_limit_s(omega_max_rad_s: f64) -> f64 {
     ZHAI_STABILITY_OMEGA_DT / omega_max_rad_s
 }
 
+/// `λ Δt` at which the velocity update of Zhai's method with `φ = ½` (the
+/// second-order Adams–Bashforth formula) becomes unstable for a pure decay
+/// `v̇ = −λ v`: its amplification `z² − (1 − 3x/2) z − x/2 = 0`, `x = λΔt`,
+/// has the root `z = −1` at `x = 1`.
+pub const ZHAI_STABILITY_DECAY_DT: f64 = 1.0;
+
+/// Largest stable time step for a DOF whose velocity decays at up to
+/// `rate_1_per_s` through damping alone.
+pub fn stable_damped_step_limit_s(rate_1_per_s: f64) -> f64 {
+    ZHAI_STABILITY_DECAY_DT / rate_1_per_s
+}
+
 impl Zhai {
     /// An integrator with step `step_s` for a system with the given masses.
     pub fn new(step_s: f64, mass_diagonal: &[f64]) -> Self {
@@ -60,6 +116,8 @@ impl Zhai {
             force: vec![0.0; n],
             acceleration: vec![0.0; n],
             previous_acceleration: vec![0.0; n],
+            x_old: Vec::new(),
+            v_old: Vec::new(),
             steps_taken: 0,
         }
     }
@@ -98,10 +156,27 @@ impl Zhai {
         };
         let h = self.step_s;
         let h2 = h * h;
+        let implicit = system.has_implicit_dofs();
+        if implicit {
+            self.x_old.clear();
+            self.x_old.extend_from_slice(x);
+            self.v_old.clear();
+            self.v_old.extend_from_slice(v);
+        }
         for i in 0..x.len() {
             let (a, a_prev) = (self.acceleration[i], self.previous_acceleration[i]);
             x[i] += v[i] * h + (0.5 + psi) * a * h2 - psi * a_prev * h2;
             v[i] += (1.0 + phi) * a * h - phi * a_prev * h;
+        }
+        if implicit {
+            system.advance_implicit(ImplicitStep {
+                step_s: h,
+                x_old: &self.x_old,
+                v_old: &self.v_old,
+                a_old: &self.acceleration,
+                x,
+                v,
+            });
         }
         self.steps_taken += 1;
     }
@@ -189,5 +264,42 @@ mod tests {
         };
         assert!(radius(0.99 * ZHAI_STABILITY_OMEGA_DT) <= 1.0 + 1e-9);
         assert!(radius(1.02 * ZHAI_STABILITY_OMEGA_DT) > 1.0 + 1e-6);
+    }
+
+    /// A pure decay `v̇ = −λ v` stepped by the integrator itself stays
+    /// bounded just below the documented `λ Δt` and grows just above it.
+    #[test]
+    fn damped_stability_limit_is_lambda_dt_one() {
+        struct Decay {
+            mass: Vec<f64>,
+            rate: f64,
+        }
+        impl Dynamics for Decay {
+            fn dof_count(&self) -> usize {
+                1
+            }
+            fn mass_diagonal(&self) -> &[f64] {
+                &self.mass
+            }
+            fn forces(&mut self, _t: f64, _x: &[f64], v: &[f64], f: &mut [f64]) {
+                f[0] = -self.mass[0] * self.rate * v[0];
+            }
+        }
+        let final_speed = |rate_dt: f64| {
+            let h = 1e-3;
+            let mut sys = Decay {
+                mass: vec![3.0],
+                rate: rate_dt / h,
+            };
+            let mut z = Zhai::new(h, &sys.mass.clone());
+            let (mut x, mut v) = (vec![0.0], vec![1.0]);
+            for k in 0..2000 {
+                z.step(&mut sys, k as f64 * h, &mut x, &mut v);
+            }
+            v[0].abs()
+        };
+        assert!(final_speed(0.98 * ZHAI_STABILITY_DECAY_DT) < 1.0);
+        assert!(final_speed(1.02 * ZHAI_STABILITY_DECAY_DT) > 1.0);
+        assert_eq!(stable_damped_step_limit_s(2000.0), 5e-4);
     }
 }
