@@ -80,7 +80,45 @@ pub struct FastsimTable {
     bound: TractionBound,
     nodes: Vec<Node>,
     computed: usize,
+    /// Copies of the cells last interpolated in (direct-mapped by the
+    /// cell's first node). A cell's 16 corners lie in eight places up to
+    /// megabytes apart in `nodes`; a run's contacts stay in a cell for many
+    /// steps, and its copy is 512 contiguous bytes. The copies only save
+    /// memory traffic: the sums are the same.
+    cells: Vec<Cell>,
 }
+
+/// Cells kept in [`FastsimTable::cells`] (a power of two): some ten times
+/// the contact points of a vehicle's eight wheels (two each on plain track),
+/// so that they rarely evict each other.
+const CELL_SLOTS: usize = 128;
+
+/// One cell's corners, in the order of the interpolation's sum.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    /// The flat index of the cell's first corner; `usize::MAX`: empty.
+    origin: usize,
+    corners: [Node; 16],
+}
+
+/// Node strides of the four coordinates.
+const STRIDES: [usize; 4] = [
+    THETA_NODES * PSI_NODES * RATIO_NODES,
+    PSI_NODES * RATIO_NODES,
+    RATIO_NODES,
+    1,
+];
+
+/// Offsets of a cell's corners from its first, `b0 b1 b2 b3` in binary.
+const CORNER_OFFSETS: [usize; 16] = {
+    let mut out = [0; 16];
+    let mut c = 0;
+    while c < 16 {
+        out[c] = (c >> 3) * STRIDES[0] + ((c >> 2) & 1) * STRIDES[1] + ((c >> 1) & 1) * STRIDES[2] + (c & 1);
+        c += 1;
+    }
+    out
+};
 
 impl FastsimTable {
     /// An empty table of FASTSIM on `grid` with `bound`.
@@ -92,6 +130,13 @@ impl FastsimTable {
             // Zeroed allocations: pages become resident only when touched.
             nodes: vec![[0.0f32; 8]; n],
             computed: 0,
+            cells: vec![
+                Cell {
+                    origin: usize::MAX,
+                    corners: [[0.0; 8]; 16],
+                };
+                CELL_SLOTS
+            ],
         }
     }
 
@@ -161,37 +206,51 @@ impl FastsimTable {
             base[d] = i;
             frac[d] = c - i as f64;
         }
-        // The 16 corners, the two along the axis ratio adjacent in memory.
-        const STRIDES: [usize; 4] = [
-            THETA_NODES * PSI_NODES * RATIO_NODES,
-            PSI_NODES * RATIO_NODES,
-            RATIO_NODES,
-            1,
-        ];
         let origin: usize = (0..4).map(|d| base[d] * STRIDES[d]).sum();
         let weights = frac.map(|f| [1.0 - f, f]);
-        let mut acc = [0.0f64; 7];
-        for b0 in 0..2 {
-            for b1 in 0..2 {
-                let w01 = weights[0][b0] * weights[1][b1];
-                for b2 in 0..2 {
-                    let w012 = w01 * weights[2][b2];
-                    let flat = origin + b0 * STRIDES[0] + b1 * STRIDES[1] + b2 * STRIDES[2];
-                    for (b3, w3) in weights[3].iter().enumerate() {
-                        let w = w012 * w3;
-                        // A corner without weight is neither needed nor
-                        // computed (nor could a NaN in it spoil the sum).
-                        if w == 0.0 {
-                            continue;
-                        }
-                        let node = self.node(flat + b3);
-                        for (a, v) in acc.iter_mut().zip(node) {
-                            *a += w * f64::from(v);
-                        }
-                    }
-                }
+        // Fibonacci hashing of the origin onto the slots.
+        let slot = ((origin as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            >> (u64::BITS - CELL_SLOTS.trailing_zeros())) as usize;
+        if self.cells[slot].origin != origin {
+            let cell = &mut self.cells[slot];
+            cell.origin = origin;
+            for (corner, offset) in cell.corners.iter_mut().zip(CORNER_OFFSETS) {
+                *corner = self.nodes[origin + offset];
             }
         }
+        // Summed in f32, the nodes' own precision (1e-7, far below the
+        // interpolation's error), all eight lanes at once: one vector
+        // multiply-add per corner.
+        let mut acc = [0.0f32; 8];
+        for c in 0..16 {
+            let w = weights[0][c >> 3]
+                * weights[1][(c >> 2) & 1]
+                * weights[2][(c >> 1) & 1]
+                * weights[3][c & 1];
+            // A corner without weight is neither needed nor computed (nor
+            // could a NaN in it spoil the sum).
+            if w == 0.0 {
+                continue;
+            }
+            if self.cells[slot].corners[c][COMPUTED] == 0.0 {
+                // Another cell may have computed the node since the copy.
+                let flat = origin + CORNER_OFFSETS[c];
+                let node = if self.nodes[flat][COMPUTED] == 0.0 {
+                    self.fill(flat)
+                } else {
+                    self.nodes[flat]
+                };
+                self.cells[slot].corners[c] = node;
+            }
+            // By reference: a copy of the node through the stack stalls
+            // the loads that follow it.
+            let node = &self.cells[slot].corners[c];
+            let w = w as f32;
+            for (a, v) in acc.iter_mut().zip(node) {
+                *a += w * v;
+            }
+        }
+        let acc = acc.map(f64::from);
         Some(NormalisedSums {
             fx: all * fx_sign * m * acc[0],
             fy: all * m * acc[1],
@@ -201,15 +260,6 @@ impl FastsimTable {
             power_x: m * m * acc[5],
             power_y: m * m * acc[6],
         })
-    }
-
-    #[inline]
-    fn node(&mut self, flat: usize) -> Node {
-        let node = self.nodes[flat];
-        if node[COMPUTED] == 0.0 {
-            return self.fill(flat);
-        }
-        node
     }
 
     #[cold]
@@ -557,5 +607,40 @@ mod tests {
             .collect();
         b.reverse();
         assert_eq!(a, b);
+    }
+
+    /// The cell copies change nothing: every input gives what a fresh table
+    /// gives it, a second pass computes no node, and each computed node is
+    /// counted once (the samples share cells and evict each other's).
+    #[test]
+    fn cell_copies_give_the_tables_own_sums() {
+        let inputs = samples(300);
+        let grid = FastsimGrid::strips(8, 8);
+        let mut table = FastsimTable::new(grid, TractionBound::Parabolic);
+        let first: Vec<_> = inputs.iter().map(|i| table.creep_forces(i)).collect();
+        let computed = table.computed_nodes();
+        let second: Vec<_> = inputs.iter().map(|i| table.creep_forces(i)).collect();
+        assert_eq!(first, second);
+        assert_eq!(table.computed_nodes(), computed);
+        let marked = table.nodes.iter().filter(|n| n[COMPUTED] != 0.0).count();
+        assert_eq!(marked, computed);
+        for (i, f) in inputs.iter().zip(&first).step_by(7) {
+            let mut fresh = FastsimTable::new(grid, TractionBound::Parabolic);
+            assert_eq!(fresh.creep_forces(i), *f);
+        }
+        // A cell first used on its face (no spin: its far corners without
+        // weight, left uncomputed in its copy), a neighbour that computes
+        // those corners, then the first cell inside: each node once.
+        let mut table = FastsimTable::new(grid, TractionBound::Parabolic);
+        let (x, y, ratio) = (0.3, 0.2, 1.3);
+        let planar = f64::hypot(x, y);
+        let spin_at = |psi_coordinate: f64| {
+            planar * (psi_coordinate / (PSI_NODES - 1) as f64 * FRAC_PI_2).tan()
+        };
+        for psi_coordinate in [0.0, 1.5, 0.5] {
+            table.normalised(x, y, spin_at(psi_coordinate), ratio).unwrap();
+        }
+        let marked = table.nodes.iter().filter(|n| n[COMPUTED] != 0.0).count();
+        assert_eq!(marked, table.computed_nodes());
     }
 }

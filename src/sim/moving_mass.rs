@@ -378,7 +378,15 @@ impl MovingMassSystem {
                     let penetration = p.penetration_m - (n[0] * rel_d[0] + n[1] * rel_d[1]);
                     let e = p.normal_force_exponent;
                     let (normal, normal_stiffness) = if penetration > 0.0 {
-                        let f = p.normal_force_n * (penetration / p.penetration_m).powf(e);
+                        let ratio = penetration / p.penetration_m;
+                        // Hertz's 1.5 by a square root (this runs per point
+                        // and Newton iteration).
+                        let scale = if e == 1.5 {
+                            ratio * ratio.sqrt()
+                        } else {
+                            ratio.powf(e)
+                        };
+                        let f = p.normal_force_n * scale;
                         (f, e * f / penetration)
                     } else {
                         (0.0, 0.0)
