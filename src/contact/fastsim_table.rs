@@ -114,7 +114,10 @@ const CORNER_OFFSETS: [usize; 16] = {
     let mut out = [0; 16];
     let mut c = 0;
     while c < 16 {
-        out[c] = (c >> 3) * STRIDES[0] + ((c >> 2) & 1) * STRIDES[1] + ((c >> 1) & 1) * STRIDES[2] + (c & 1);
+        out[c] = (c >> 3) * STRIDES[0]
+            + ((c >> 2) & 1) * STRIDES[1]
+            + ((c >> 1) & 1) * STRIDES[2]
+            + (c & 1);
         c += 1;
     }
     out
@@ -638,7 +641,9 @@ mod tests {
             planar * (psi_coordinate / (PSI_NODES - 1) as f64 * FRAC_PI_2).tan()
         };
         for psi_coordinate in [0.0, 1.5, 0.5] {
-            table.normalised(x, y, spin_at(psi_coordinate), ratio).unwrap();
+            table
+                .normalised(x, y, spin_at(psi_coordinate), ratio)
+                .unwrap();
         }
         let marked = table.nodes.iter().filter(|n| n[COMPUTED] != 0.0).count();
         assert_eq!(marked, table.computed_nodes());
