@@ -232,6 +232,11 @@ fn a_run_that_goes_unstable_stops_naming_the_dof_and_time() {
     let mut loaded = load("straight_80kmh_moving_mass.json");
     let run = loaded.scenario.run.as_mut().unwrap();
     run.duration_s = Positive(1.0);
+    // Zhai's explicit method, which follows the growth below; the
+    // trapezoidal rule of the implicit units damps a mode growing this
+    // fast (λ Δt ≫ 2) to a slow growth, finite for a second.
+    run.integrator = IntegratorKind::Explicit;
+    run.time_step_s = Positive(2e-4);
     // The run limits would stop it first, at a penetration beyond physical
     // bounds (tests/run_limits.rs); here the non-finite state is the subject.
     run.limits.max_penetration_m = Positive(1e9);

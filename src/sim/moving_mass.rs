@@ -77,9 +77,9 @@ pub struct MovingMassSystem {
     /// The first contact failure of an evaluation, if any.
     pub contact_error: Option<ContactError>,
     contact_memory: ContactMemory,
-    /// The units' stiffness and damping matrices when they are integrated
-    /// implicitly (module docs); `None`: Zhai's method for every DOF.
-    implicit_units: Option<UnitMatrices>,
+    /// Whether the units and spins are integrated implicitly (module docs);
+    /// otherwise Zhai's method advances every DOF.
+    implicit_units: bool,
     /// Each wheelset's spin DOF.
     spin_dofs: [Option<usize>; 4],
 }
@@ -153,20 +153,15 @@ impl MovingMassSystem {
             units: [UnitForces::default(); 4],
             contact_error: None,
             contact_memory,
-            implicit_units: None,
+            implicit_units: false,
             spin_dofs: vehicle_spins,
         }
     }
 
     /// The same system with its units integrated implicitly (module docs).
     pub fn with_implicit_units(mut self) -> Self {
-        self.implicit_units = Some(UnitMatrices::of(&self.unit));
+        self.implicit_units = true;
         self
-    }
-
-    /// Whether the units are integrated implicitly.
-    pub fn implicit_units(&self) -> bool {
-        self.implicit_units.is_some()
     }
 
     /// First DOF of the unit under wheelset `i` (0-based).
@@ -285,18 +280,21 @@ impl Dynamics for MovingMassSystem {
     }
 
     fn is_implicit(&self, dof: usize) -> bool {
-        self.implicit_units.is_some()
+        self.implicit_units
             && (dof >= self.vehicle.dof_count() || self.spin_dofs.contains(&Some(dof)))
     }
 
     fn has_implicit_dofs(&self) -> bool {
-        self.implicit_units.is_some()
+        self.implicit_units
     }
 
     fn advance_implicit(&mut self, mut step: ImplicitStep<'_>) {
-        let Some(matrices) = self.implicit_units else {
+        if !self.implicit_units {
             return;
-        };
+        }
+        // From the unit's parameters at every step (ten evaluations of its
+        // forces), so that they always match the forces' own.
+        let matrices = UnitMatrices::of(&self.unit);
         for i in 0..WHEELSETS.len() {
             self.advance_unit(i, &matrices, &mut step);
             self.advance_spin(i, &mut step);
