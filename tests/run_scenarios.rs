@@ -190,6 +190,10 @@ fn the_stability_bound_leaves_out_the_implicit_dofs() {
     let mut setup = build::build(&implicit).unwrap();
     let start = run::prepare(&mut setup).unwrap();
     let (omega, dof) = start.equilibrium.omega_max_bound_rad_s;
+    eprintln!(
+        "explicit DOFs' bound: {omega:.0} rad/s at {}",
+        setup.system.dof_name(dof)
+    );
     assert!(dof < setup.system.vehicle().dof_count(), "{dof}");
     assert!(2.0 / omega > 1e-3, "{omega} rad/s");
     let mut explicit = implicit.clone();

@@ -10,7 +10,8 @@
 //! A rail mass (36 kg) between its railpad and the Hertz spring of its
 //! wheel is the system's fastest mode, some 7000–7900 rad/s: it alone holds
 //! Zhai's explicit step below 2.5e-4 s, while the vehicle's own modes
-//! (wheelset on the Hertz springs, about 1300 rad/s) would allow 1.5e-3 s.
+//! (a wheelset on its Hertz springs, a bound of 1232 rad/s) would allow
+//! 1.6e-3 s.
 //! With [`MovingMassSystem::with_implicit_units`] the units are integrated
 //! by the trapezoidal rule (Newmark, β = ¼, γ = ½, unconditionally stable)
 //! and the vehicle by Zhai's method, still with one force evaluation a step:
