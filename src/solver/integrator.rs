@@ -266,6 +266,65 @@ mod tests {
         assert!(radius(1.02 * ZHAI_STABILITY_OMEGA_DT) > 1.0 + 1e-6);
     }
 
+    /// The implicit partition's plumbing: a slow oscillator (explicit) and
+    /// a stiff one (implicit, the trapezoidal rule from the step's old
+    /// state and acceleration) at ω Δt = 20 for the stiff one, ten times
+    /// Zhai's limit. The stiff one keeps its amplitude (the trapezoidal rule
+    /// conserves an undamped oscillator's energy), the slow one follows its
+    /// exact solution.
+    #[test]
+    fn implicit_dofs_are_advanced_by_the_system() {
+        struct Pair {
+            mass: Vec<f64>,
+            k: [f64; 2],
+        }
+        impl Dynamics for Pair {
+            fn dof_count(&self) -> usize {
+                2
+            }
+            fn mass_diagonal(&self) -> &[f64] {
+                &self.mass
+            }
+            fn forces(&mut self, _t: f64, x: &[f64], _v: &[f64], f: &mut [f64]) {
+                f[0] = -self.k[0] * x[0];
+                f[1] = -self.k[1] * x[1];
+            }
+            fn is_implicit(&self, dof: usize) -> bool {
+                dof == 1
+            }
+            fn has_implicit_dofs(&self) -> bool {
+                true
+            }
+            fn advance_implicit(&mut self, step: ImplicitStep<'_>) {
+                let (h, m, k) = (step.step_s, self.mass[1], self.k[1]);
+                let (x, v, a) = (step.x_old[1], step.v_old[1], step.a_old[1]);
+                // m a* = −k (x + h v + h²/4 (a + a*)).
+                let a_new = -k * (x + h * v + 0.25 * h * h * a) / (m + 0.25 * h * h * k);
+                step.x[1] = x + h * v + 0.25 * h * h * (a + a_new);
+                step.v[1] = v + 0.5 * h * (a + a_new);
+            }
+        }
+        let h = 1e-3;
+        let (w_slow, w_stiff) = (2.0 * std::f64::consts::PI, 20.0 / h);
+        let mut sys = Pair {
+            mass: vec![1.0, 2.0],
+            k: [w_slow * w_slow, 2.0 * w_stiff * w_stiff],
+        };
+        let mut z = Zhai::new(h, &sys.mass.clone());
+        let (mut x, mut v) = (vec![1.0, 1.0], vec![0.0, 0.0]);
+        let mut stiff_peak = 0.0f64;
+        let steps = 1000;
+        for n in 0..steps {
+            z.step(&mut sys, n as f64 * h, &mut x, &mut v);
+            stiff_peak = stiff_peak.max(x[1].abs());
+        }
+        assert!(stiff_peak <= 1.0 + 1e-9, "stiff amplitude {stiff_peak}");
+        let energy = 0.5 * sys.mass[1] * v[1] * v[1] + 0.5 * sys.k[1] * x[1] * x[1];
+        assert!((energy - 0.5 * sys.k[1]).abs() < 1e-9 * sys.k[1]);
+        let exact = (w_slow * steps as f64 * h).cos();
+        assert!((x[0] - exact).abs() < 1e-4, "{} vs {exact}", x[0]);
+    }
+
     /// A pure decay `v̇ = −λ v` stepped by the integrator itself stays
     /// bounded just below the documented `λ Δt` and grows just above it.
     #[test]
