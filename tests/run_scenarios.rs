@@ -210,6 +210,27 @@ fn the_stability_bound_leaves_out_the_implicit_dofs() {
     }
 }
 
+/// The implicit units are refused where they are not accurate: through a
+/// turnout (the crossing's impact) and on the flexible track.
+#[test]
+fn the_implicit_units_are_refused_through_a_turnout_and_on_the_flexible_track() {
+    for (name, why) in [
+        (
+            "paper_turnout_diverging_80kmh_moving_mass.json",
+            "not through a turnout",
+        ),
+        ("straight_80kmh_coupled.json", "needs track.model"),
+    ] {
+        let mut loaded = load(name);
+        loaded.scenario.run.as_mut().unwrap().integrator = IntegratorKind::ImplicitMovingMass;
+        let err = build::build(&loaded).unwrap_err().to_string();
+        assert!(
+            err.contains("run.integrator = \"implicit_moving_mass\"") && err.contains(why),
+            "{err}"
+        );
+    }
+}
+
 /// The shipped curve interpolates FASTSIM in its table; FASTSIM evaluated
 /// for every contact on the same grid gives the same wheel forces to within
 /// what the halving of the step may change (1 %): a table wired wrongly (a

@@ -201,8 +201,8 @@ pub struct RunSpec {
     /// How the step advances the DOFs: Zhai's explicit method for all
     /// (`explicit`), or, on the moving-mass track, Zhai's for the vehicle and
     /// the trapezoidal rule for the track units (`implicit_moving_mass`,
-    /// which lifts the rail masses' stability limit; accurate on plain track
-    /// and in curves, not at a turnout's crossing impact).
+    /// which lifts the rail masses' stability limit; for plain track and
+    /// curves, refused with a turnout, whose crossing impact it gets wrong).
     #[serde(default)]
     pub integrator: IntegratorKind,
     /// Samples recorded per second of simulated time.

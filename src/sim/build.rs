@@ -237,12 +237,20 @@ pub fn build(loaded: &LoadedScenario) -> Result<RunSetup, InputError> {
     let model = wheel_rail_model(contact, rails, r0);
     let speed = run.speed_m_s.get();
     let start = run.start_s_m.get();
-    if run.integrator == IntegratorKind::ImplicitMovingMass
-        && !matches!(sc.track, Track::MovingMass(_))
-    {
-        return Err(InputError::new(format!(
-            "{file}: run.integrator = \"implicit_moving_mass\": needs track.model = \"moving_mass\"; the flexible track allows \"explicit\""
-        )));
+    if run.integrator == IntegratorKind::ImplicitMovingMass {
+        if !matches!(sc.track, Track::MovingMass(_)) {
+            return Err(InputError::new(format!(
+                "{file}: run.integrator = \"implicit_moving_mass\": needs track.model = \"moving_mass\"; the flexible track allows \"explicit\""
+            )));
+        }
+        // Its prediction keeps a step's contact points, which change within
+        // a step at a crossing: the peak there came out 20 % (1e-4 s) to
+        // 100 % (5e-4 s) high (README, "run").
+        if sc.turnout.is_some() {
+            return Err(InputError::new(format!(
+                "{file}: run.integrator = \"implicit_moving_mass\": not through a turnout (its crossing impact needs \"explicit\"); allowed on plain track and in curves"
+            )));
+        }
     }
     let track = match &sc.track {
         Track::MovingMass(track) => track,

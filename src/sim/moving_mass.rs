@@ -44,7 +44,8 @@
 //! (`tests/run_scenarios.rs`). On plain track and in curves the scheme
 //! agrees with the explicit one; at a turnout's crossing it does not (the
 //! contact points change within a step there, while the prediction keeps
-//! the step's): its peak Q there is 20 % high at 1e-4 s (README, "run").
+//! the step's): its peak Q there is 20 % high at 1e-4 s (README, "run"),
+//! and scenarios with a turnout are refused with it.
 
 use crate::contact::geometry::Side;
 use nalgebra::{SMatrix, SVector};
