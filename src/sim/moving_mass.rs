@@ -48,11 +48,14 @@
 //! and scenarios with a turnout are refused with it.
 
 use crate::contact::geometry::Side;
-use nalgebra::{SMatrix, SVector};
+use crate::contact::hertz::NormalModel;
+use nalgebra::SVector;
 
 use crate::solver::integrator::{Dynamics, ImplicitStep};
 use crate::track::alignment::Alignment;
-use crate::track::moving_mass::{self as mm, MovingMassParams, UnitForces, DOFS_PER_UNIT};
+use crate::track::moving_mass::{
+    self as mm, MovingMassParams, UnitForces, UnitMatrix, DOFS_PER_UNIT,
+};
 use crate::vehicle::{slot, Vehicle, GRAVITY_M_S2, WHEELSETS};
 
 use super::wheel_rail::{
@@ -85,18 +88,21 @@ pub struct MovingMassSystem {
     /// Whether the units and spins are integrated implicitly (module docs);
     /// otherwise Zhai's method advances every DOF.
     implicit_units: bool,
+    /// The units' matrices, made when first needed and again only when
+    /// `unit` has changed.
+    unit_matrices: Option<UnitMatrices>,
     /// Each wheelset's spin DOF.
     spin_dofs: [Option<usize>; 4],
 }
 
-/// A unit's linear stiffness and damping, `F = −K u − C v`.
+/// The units' matrices, with the parameters they were made from.
 #[derive(Debug, Clone, Copy)]
 struct UnitMatrices {
-    stiffness: Matrix5,
-    damping: Matrix5,
+    params: MovingMassParams,
+    stiffness: UnitMatrix,
+    damping: UnitMatrix,
 }
 
-type Matrix5 = SMatrix<f64, DOFS_PER_UNIT, DOFS_PER_UNIT>;
 type Vector5 = SVector<f64, DOFS_PER_UNIT>;
 
 /// Newton on a unit's accelerations stops when the last correction moves
@@ -107,28 +113,6 @@ const IMPLICIT_TOLERANCE_M: f64 = 1e-12;
 /// Newton iterations at most per unit and step (two or three suffice; the
 /// solve is smooth and starts from the step's acceleration).
 const IMPLICIT_MAX_ITERATIONS: usize = 20;
-
-impl UnitMatrices {
-    /// The matrices of `unit`, column by column from its (linear,
-    /// homogeneous) forces.
-    fn of(unit: &MovingMassParams) -> Self {
-        let mut stiffness = Matrix5::zeros();
-        let mut damping = Matrix5::zeros();
-        let zero = [0.0; DOFS_PER_UNIT];
-        for j in 0..DOFS_PER_UNIT {
-            let mut e = [0.0; DOFS_PER_UNIT];
-            e[j] = 1.0;
-            let (mut fk, mut fc) = ([0.0; DOFS_PER_UNIT], [0.0; DOFS_PER_UNIT]);
-            unit.add_forces(&e, &zero, &mut fk);
-            unit.add_forces(&zero, &e, &mut fc);
-            for i in 0..DOFS_PER_UNIT {
-                stiffness[(i, j)] = -fk[i];
-                damping[(i, j)] = -fc[i];
-            }
-        }
-        Self { stiffness, damping }
-    }
-}
 
 impl MovingMassSystem {
     /// The coupled system.
@@ -159,6 +143,7 @@ impl MovingMassSystem {
             contact_error: None,
             contact_memory,
             implicit_units: false,
+            unit_matrices: None,
             spin_dofs: vehicle_spins,
         }
     }
@@ -297,9 +282,19 @@ impl Dynamics for MovingMassSystem {
         if !self.implicit_units {
             return;
         }
-        // From the unit's parameters at every step (ten evaluations of its
-        // forces), so that they always match the forces' own.
-        let matrices = UnitMatrices::of(&self.unit);
+        let matrices = match self.unit_matrices {
+            Some(m) if m.params == self.unit => m,
+            _ => {
+                let (stiffness, damping) = self.unit.matrices();
+                let m = UnitMatrices {
+                    params: self.unit,
+                    stiffness,
+                    damping,
+                };
+                self.unit_matrices = Some(m);
+                m
+            }
+        };
         for i in 0..WHEELSETS.len() {
             self.advance_unit(i, &matrices, &mut step);
             self.advance_spin(i, &mut step);
@@ -343,6 +338,12 @@ impl MovingMassSystem {
         let change = |x: &[f64], old: &[f64], s: usize| x[dof(s)] - old[dof(s)];
         let dx_w = [slot::Y, slot::Z, slot::ROLL, slot::YAW].map(|s| change(step.x, step.x_old, s));
         let dv_w = [slot::Y, slot::Z, slot::ROLL].map(|s| change(step.v, step.v_old, s));
+        // The normal force law `N ∝ δᵉ` about a point: Hertz, or the linear
+        // spring's secant.
+        let exponent = match self.contact.normal {
+            NormalModel::Hertz => 1.5,
+            NormalModel::Linear(_) => 1.0,
+        };
         let mut a = a_n;
         for _ in 0..IMPLICIT_MAX_ITERATIONS {
             let dx = v_n * h + (a_n + a) * (0.25 * h * h);
@@ -350,7 +351,7 @@ impl MovingMassSystem {
             // Residual M (a − a_n) − ΔF and its Jacobian.
             let mut residual =
                 mass.component_mul(&(a - a_n)) + matrices.stiffness * dx + matrices.damping * dv;
-            let mut jacobian = Matrix5::from_diagonal(&mass)
+            let mut jacobian = UnitMatrix::from_diagonal(&mass)
                 + matrices.stiffness * (0.25 * h * h)
                 + matrices.damping * (0.5 * h);
             for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
@@ -379,7 +380,7 @@ impl MovingMassSystem {
                     let rel_d = [wheel_d[0] - dx[rows[0]], wheel_d[1] - dx[rows[1]]];
                     let rel_v = [wheel_v[0] - dv[rows[0]], wheel_v[1] - dv[rows[1]]];
                     let penetration = p.penetration_m - (n[0] * rel_d[0] + n[1] * rel_d[1]);
-                    let e = p.normal_force_exponent;
+                    let e = exponent;
                     let (normal, normal_stiffness) = if penetration > 0.0 {
                         let ratio = penetration / p.penetration_m;
                         // Hertz's 1.5 by a square root (this runs per point
@@ -424,41 +425,5 @@ impl MovingMassSystem {
         let v_new = v_n + (a_n + a) * (0.5 * h);
         step.x[o..o + DOFS_PER_UNIT].copy_from_slice(x_new.as_slice());
         step.v[o..o + DOFS_PER_UNIT].copy_from_slice(v_new.as_slice());
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The unit's matrices hold its springs: a railpad between each rail
-    /// mass and the sleeper, the two ballast springs under the sleeper, the
-    /// wall on its lateral DOF; symmetric, as the elements are.
-    #[test]
-    fn unit_matrices_are_the_units_springs_and_dampers() {
-        let unit = MovingMassParams {
-            rail_mass_kg: 36.0,
-            sleeper_mass_kg: 380.0,
-            sleeper_roll_inertia_kg_m2: 155.09,
-            rail_seat_y_m: [0.7535, -0.7535],
-            railpad_stiffness_n_per_m: 300e6,
-            railpad_damping_n_s_per_m: 50e3,
-            ballast_y_m: [0.95, -0.95],
-            ballast_stiffness_n_per_m: 140e6,
-            ballast_damping_n_s_per_m: 60e3,
-            wall_stiffness_n_per_m: 30e6,
-            wall_damping_n_s_per_m: 270e3,
-        };
-        let m = UnitMatrices::of(&unit);
-        let k = &m.stiffness;
-        assert_eq!(k[(mm::RAIL_LEFT_Z, mm::RAIL_LEFT_Z)], 300e6);
-        assert_eq!(k[(mm::RAIL_LEFT_Z, mm::SLEEPER_Z)], -300e6);
-        assert_eq!(k[(mm::SLEEPER_Z, mm::SLEEPER_Z)], 2.0 * 300e6 + 2.0 * 140e6);
-        assert_eq!(k[(mm::SLEEPER_Y, mm::SLEEPER_Y)], 30e6);
-        assert_eq!(m.damping[(mm::SLEEPER_Y, mm::SLEEPER_Y)], 270e3);
-        let roll = 2.0 * 300e6 * 0.7535f64.powi(2) + 2.0 * 140e6 * 0.95f64.powi(2);
-        assert!((k[(mm::SLEEPER_ROLL, mm::SLEEPER_ROLL)] - roll).abs() < 1e-6 * roll);
-        assert!((k - k.transpose()).amax() < 1e-6);
-        assert!((m.damping - m.damping.transpose()).amax() < 1e-9);
     }
 }

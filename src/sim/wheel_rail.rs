@@ -273,9 +273,6 @@ pub struct PointResult {
     /// Lateral position of the point from the wheelset centre, track frame
     /// [m] (the lever of the wheelset's roll).
     pub lateral_arm_m: f64,
-    /// Exponent `e` of the normal force law `N ∝ δᵉ` about this point: 1.5
-    /// (Hertz) or 1 (the linear spring, secant).
-    pub normal_force_exponent: f64,
     /// Kalker's linear lateral creep damping `G a b C22 / v` [N s/m]: an
     /// upper bound of the slope of the lateral creep force over the
     /// lateral slip velocity (FASTSIM saturates below it).
@@ -732,10 +729,6 @@ impl WheelRailModel {
                     penetration_m: penetration,
                     frictional_power_w: weight * creep.frictional_power_per_speed_n * v,
                     lateral_arm_m: y_rel,
-                    normal_force_exponent: match self.normal {
-                        NormalModel::Hertz => 1.5,
-                        NormalModel::Linear(_) => 1.0,
-                    },
                     lateral_creep_damping_n_s_per_m: linear_damping(coefficients.c22),
                     longitudinal_creep_damping_n_s_per_m: linear_damping(coefficients.c11),
                 };

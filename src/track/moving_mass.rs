@@ -14,6 +14,9 @@
 
 /// DOFs of one moving-mass unit.
 pub const DOFS_PER_UNIT: usize = 5;
+
+/// A unit's stiffness or damping matrix.
+pub type UnitMatrix = nalgebra::SMatrix<f64, DOFS_PER_UNIT, DOFS_PER_UNIT>;
 /// Left rail mass vertical.
 pub const RAIL_LEFT_Z: usize = 0;
 /// Right rail mass vertical.
@@ -76,6 +79,26 @@ impl MovingMassParams {
         ]
     }
 
+    /// The unit's stiffness and damping matrices, `F = −K u − C v`, column
+    /// by column from its (linear, homogeneous) forces.
+    pub fn matrices(&self) -> (UnitMatrix, UnitMatrix) {
+        let mut stiffness = UnitMatrix::zeros();
+        let mut damping = UnitMatrix::zeros();
+        let zero = [0.0; DOFS_PER_UNIT];
+        for j in 0..DOFS_PER_UNIT {
+            let mut e = [0.0; DOFS_PER_UNIT];
+            e[j] = 1.0;
+            let (mut fk, mut fc) = ([0.0; DOFS_PER_UNIT], [0.0; DOFS_PER_UNIT]);
+            self.add_forces(&e, &zero, &mut fk);
+            self.add_forces(&zero, &e, &mut fc);
+            for i in 0..DOFS_PER_UNIT {
+                stiffness[(i, j)] = -fk[i];
+                damping[(i, j)] = -fc[i];
+            }
+        }
+        (stiffness, damping)
+    }
+
     /// Internal forces of a unit at displacements `u` and velocities `v`
     /// (one unit's slices): adds the generalized forces to `out` and returns
     /// the element forces.
@@ -128,6 +151,23 @@ mod tests {
             wall_stiffness_n_per_m: 30e6,
             wall_damping_n_s_per_m: 270e3,
         }
+    }
+
+    /// The unit's matrices hold its springs: a railpad between each rail
+    /// mass and the sleeper, the two ballast springs under the sleeper, the
+    /// wall on its lateral DOF; symmetric, as the elements are.
+    #[test]
+    fn unit_matrices_are_the_units_springs_and_dampers() {
+        let (k, c) = table1().matrices();
+        assert_eq!(k[(RAIL_LEFT_Z, RAIL_LEFT_Z)], 300e6);
+        assert_eq!(k[(RAIL_LEFT_Z, SLEEPER_Z)], -300e6);
+        assert_eq!(k[(SLEEPER_Z, SLEEPER_Z)], 2.0 * 300e6 + 2.0 * 140e6);
+        assert_eq!(k[(SLEEPER_Y, SLEEPER_Y)], 30e6);
+        assert_eq!(c[(SLEEPER_Y, SLEEPER_Y)], 270e3);
+        let roll = 2.0 * 300e6 * 0.7535f64.powi(2) + 2.0 * 140e6 * 0.95f64.powi(2);
+        assert!((k[(SLEEPER_ROLL, SLEEPER_ROLL)] - roll).abs() < 1e-6 * roll);
+        assert!((k - k.transpose()).amax() < 1e-6);
+        assert!((c - c.transpose()).amax() < 1e-9);
     }
 
     #[test]
