@@ -112,6 +112,19 @@ pub(super) fn recorder_builder(
         .model_entry("track_model", loaded.scenario.track.model_name())
         .model_entry("dofs", dofs)
         .model_entry("vehicle_dofs", setup.system.vehicle.dof_count())
+        .model_entry("vehicle_topology", setup.system.vehicle.topology())
+        .model_entry(
+            // The bodies with a `/vehicle/<name>` topic, in order.
+            "vehicle_bodies",
+            setup
+                .system
+                .vehicle
+                .bodies()
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(","),
+        )
         .model_entry("time_step_s", setup.run.time_step_s.get())
         .model_entry("integrator", setup.run.integrator.description())
         .model_entry("recording_rate_hz", setup.run.recording_rate_hz.get())

@@ -193,10 +193,12 @@ fn describe_run(
         return;
     };
     let vehicle = &setup.system.vehicle;
-    let vehicle_name = sc.vehicle.as_ref().map_or("", |v| v.name.as_str());
+    let vehicle_name = sc.vehicle.as_ref().map_or("", |v| v.name());
     let _ = writeln!(
         t,
-        "vehicle: {vehicle_name}: 7 bodies, {} DOFs, {:.0} kg, static wheel load {:.0} N",
+        "vehicle: {vehicle_name}: {}, {} bodies, {} DOFs, {:.0} kg, static wheel load {:.0} N",
+        vehicle.topology(),
+        vehicle.bodies().len(),
         vehicle.dof_count(),
         vehicle.total_mass_kg(),
         vehicle.static_wheel_load_n()

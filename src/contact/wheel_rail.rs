@@ -100,17 +100,18 @@ impl WheelsetMotion {
     /// The motion of wheelset body `w` of `vehicle` in the state `x`, `v`.
     pub fn of(vehicle: &crate::vehicle::Vehicle, w: usize, x: &[f64], v: &[f64]) -> Self {
         use crate::vehicle::slot;
-        let d = |s: usize| vehicle.dof(w, s).expect("wheelset DOF");
+        // A slot the vehicle's topology holds stays at its nominal value.
+        let at = |q: &[f64], s: usize| vehicle.dof(w, s).map_or(0.0, |d| q[d]);
         Self {
-            y_m: x[d(slot::Y)],
-            z_m: x[d(slot::Z)],
-            roll_rad: x[d(slot::ROLL)],
-            yaw_rad: x[d(slot::YAW)],
-            vy_m_s: v[d(slot::Y)],
-            vz_m_s: v[d(slot::Z)],
-            roll_rate_rad_s: v[d(slot::ROLL)],
-            yaw_rate_rad_s: v[d(slot::YAW)],
-            spin_rate_rad_s: v[d(slot::PITCH)],
+            y_m: at(x, slot::Y),
+            z_m: at(x, slot::Z),
+            roll_rad: at(x, slot::ROLL),
+            yaw_rad: at(x, slot::YAW),
+            vy_m_s: at(v, slot::Y),
+            vz_m_s: at(v, slot::Z),
+            roll_rate_rad_s: at(v, slot::ROLL),
+            yaw_rate_rad_s: at(v, slot::YAW),
+            spin_rate_rad_s: at(v, slot::PITCH),
         }
     }
 }

@@ -1047,8 +1047,7 @@ impl Scenario {
             Some(t) => t.placement.model_length_m.get(),
             None => self.alignment.iter().map(|s| s.length_m.get()).sum(),
         };
-        let g = &vehicle.geometry;
-        let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+        let reach = vehicle.reach_m();
         let mut first = (0.0_f64, "the track's start");
         let mut last = (length, "the track's end");
         // The discrete track's wheels must stay between its first and last

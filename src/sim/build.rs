@@ -279,8 +279,7 @@ fn build_on_ideal_track(loaded: &LoadedScenario) -> Result<RunSetup, InputError>
                 None
             };
             // The wheels must stay between the first and the last rail mass.
-            let g = &vehicle_params.geometry;
-            let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+            let reach = vehicle_params.reach_m();
             let (first, last) = (
                 track.supports()[0].s_m,
                 track.supports()[track.sleeper_count() - 1].s_m,

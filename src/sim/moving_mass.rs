@@ -155,8 +155,10 @@ impl MovingMassModel {
         let mass = Vector5::from(self.unit.mass_diagonal());
         // The wheelset's motion over the step, from Zhai's formula.
         let w = context.vehicle.wheelsets()[i];
-        let dof = |s: usize| context.vehicle.dof(w, s).expect("wheelset DOF");
-        let change = |x: &[f64], old: &[f64], s: usize| x[dof(s)] - old[dof(s)];
+        // A slot the vehicle's topology holds does not change.
+        let change = |x: &[f64], old: &[f64], s: usize| {
+            context.vehicle.dof(w, s).map_or(0.0, |d| x[d] - old[d])
+        };
         let dx_w = [slot::Y, slot::Z, slot::ROLL, slot::YAW].map(|s| change(step.x, step.x_old, s));
         let dv_w = [slot::Y, slot::Z, slot::ROLL].map(|s| change(step.v, step.v_old, s));
         // The normal force law `N ∝ δᵉ` about a point: Hertz, or the linear

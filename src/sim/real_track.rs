@@ -24,8 +24,7 @@ pub fn wheel_range_m(sc: &Scenario) -> (f64, f64) {
     let length = track_length_m(sc);
     match (&sc.run, &sc.vehicle) {
         (Some(run), Some(vehicle)) => {
-            let g = &vehicle.geometry;
-            let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+            let reach = vehicle.reach_m();
             let start = run.start_s_m.get();
             let end = start + reach + run.speed_m_s.get() * run.duration_s.get();
             ((start - reach - 1.0).max(0.0), (end + 1.0).min(length))

@@ -10,7 +10,7 @@ use crate::record::schemas::{
     SleeperArray, SleeperState, TrackLayout, WheelRailContact,
 };
 use crate::record::{sim_time_ns, timestamp, McapRecorder, RecordError, Topic};
-use crate::vehicle::{slot, BODY_COUNT, BODY_NAMES};
+use crate::vehicle::slot;
 
 use super::replay::{
     RailNode, ReplayInput, ReplayRecorder, ReplaySettings, SleeperPose, TrackView,
@@ -54,7 +54,8 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
         sleepers: &[usize],
     ) -> Result<Self, RecordError> {
         let mut bodies = Vec::new();
-        for name in BODY_NAMES {
+        for body in system.vehicle.bodies() {
+            let name = body.name;
             bodies.push(recorder.add_topic::<BodyState>(&format!("/vehicle/{name}"))?);
         }
         let parts = system.track.parts();
@@ -113,7 +114,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
         let ts = Some(timestamp(t_ns));
         let sys = s.system;
         let vehicle = &sys.vehicle;
-        for b in 0..BODY_COUNT {
+        for b in 0..vehicle.bodies().len() {
             let get = |q: &[f64], sl: usize| vehicle.dof(b, sl).map_or(0.0, |d| q[d]);
             let msg = BodyState {
                 timestamp: ts,

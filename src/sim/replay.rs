@@ -38,7 +38,7 @@ use crate::record::schemas::foxglove::{
 };
 use crate::record::{sim_time_ns, timestamp, McapRecorder, RecordError, Ros2StringTopic, Topic};
 use crate::track::alignment::Alignment;
-use crate::vehicle::{slot, Vehicle, BODY_COUNT, BODY_NAMES, CARBODY, WHEELSETS};
+use crate::vehicle::{slot, BodyKind, Vehicle};
 
 use crate::contact::wheel_rail::WheelForces;
 
@@ -261,7 +261,7 @@ impl ReplayRecorder {
                 ),
             ));
         }
-        let leading_s = input.s_m + input.vehicle.bodies()[WHEELSETS[0]].x_offset_m;
+        let leading_s = input.s_m + input.vehicle.bodies()[input.vehicle.wheelsets()[0]].x_offset_m;
         while let Some(panel) = self.settings.panels.get(self.next_panel) {
             if leading_s < panel.start_s_m {
                 break;
@@ -420,12 +420,12 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
 /// A frame per body, child of [`WORLD_FRAME`].
 pub fn frame_transforms(input: &ReplayInput<'_>, t_ns: u64) -> FrameTransforms {
     let vehicle = input.vehicle;
-    let transforms = (0..BODY_COUNT)
+    let transforms = (0..vehicle.bodies().len())
         .map(|b| {
             let body = &vehicle.bodies()[b];
             let q = |sl: usize| vehicle.dof(b, sl).map_or(0.0, |d| input.x[d]);
             // A wheelset's pitch slot is its spin perturbation, not drawn.
-            let pitch = if WHEELSETS.contains(&b) {
+            let pitch = if vehicle.is_wheelset(b) {
                 0.0
             } else {
                 q(slot::PITCH)
@@ -441,7 +441,7 @@ pub fn frame_transforms(input: &ReplayInput<'_>, t_ns: u64) -> FrameTransforms {
             FrameTransform {
                 timestamp: Some(timestamp(t_ns)),
                 parent_frame_id: WORLD_FRAME.to_owned(),
-                child_frame_id: BODY_NAMES[b].to_owned(),
+                child_frame_id: body.name.to_owned(),
                 translation: Some(Vector3 {
                     x: position[0],
                     y: position[1],
@@ -466,10 +466,27 @@ pub fn vehicle_entities(
 ) -> Vec<SceneEntity> {
     let bodies = vehicle.bodies();
     let r = settings.wheel_radius_m;
-    let pivot = bodies[1].x_offset_m.abs();
-    let semi_wheelbase = (bodies[WHEELSETS[0]].x_offset_m - bodies[1].x_offset_m).abs();
-    let carbody_length = 2.0 * pivot + 2.0 * semi_wheelbase + 3.0;
-    let bogie_length = 2.0 * semi_wheelbase + 1.0;
+    let wheelsets = vehicle.wheelsets();
+    // The carbody reaches 1.5 m beyond the outer axles, a bogie frame 0.5 m
+    // beyond its own.
+    let (carbody_length, bogie_length) = match bodies.iter().position(|b| b.kind == BodyKind::Bogie)
+    {
+        Some(bogie) => {
+            let pivot = bodies[bogie].x_offset_m.abs();
+            let semi_wheelbase = (bodies[wheelsets[0]].x_offset_m - bodies[bogie].x_offset_m).abs();
+            (
+                2.0 * pivot + 2.0 * semi_wheelbase + 3.0,
+                2.0 * semi_wheelbase + 1.0,
+            )
+        }
+        None => {
+            let reach = wheelsets
+                .iter()
+                .map(|&w| bodies[w].x_offset_m.abs())
+                .fold(0.0, f64::max);
+            (2.0 * reach + 3.0, 0.0)
+        }
+    };
     let cube = |x: f64, y: f64, z: f64, size: [f64; 3], c: Option<Color>| CubePrimitive {
         pose: Some(pose([x, y, z], identity())),
         size: Some(Vector3 {
@@ -492,9 +509,9 @@ pub fn vehicle_entities(
         top_scale: 1.0,
         color: c,
     };
-    (0..BODY_COUNT)
+    (0..bodies.len())
         .map(|b| {
-            let name = BODY_NAMES[b];
+            let name = bodies[b].name;
             let mut entity = SceneEntity {
                 timestamp: Some(timestamp(t_ns)),
                 frame_id: name.to_owned(),
@@ -507,41 +524,57 @@ pub fn vehicle_entities(
                 ..Default::default()
             };
             let h = bodies[b].cg_height_m;
-            if b == CARBODY {
-                // Floor 1.1 m above the rail top, roof 3.9 m: the body's
-                // centre of gravity lies inside.
-                let (floor, roof) = (1.1, 3.9);
-                entity.cubes.push(cube(
-                    0.0,
-                    0.0,
-                    0.5 * (floor + roof) - h,
-                    [carbody_length, 2.8, roof - floor],
-                    // A saturated livery blue, half transparent so that the
-                    // bogies show through: no other shape in the scene has
-                    // a colour like it.
-                    color(0.15, 0.35, 0.8, 0.6),
-                ));
-            } else if WHEELSETS.contains(&b) {
-                let wheel = color(0.25, 0.25, 0.28, 1.0);
-                entity
-                    .cylinders
-                    .push(cylinder(0.0, 0.18, 2.0, color(0.4, 0.4, 0.42, 1.0)));
-                for side in [1.0, -1.0] {
-                    entity.cylinders.push(cylinder(
-                        side * settings.rail_offset_m,
-                        2.0 * r,
-                        0.14,
-                        wheel,
+            match bodies[b].kind {
+                BodyKind::Carbody => {
+                    // Floor 1.1 m above the rail top, roof 3.9 m: the body's
+                    // centre of gravity lies inside.
+                    let (floor, roof) = (1.1, 3.9);
+                    entity.cubes.push(cube(
+                        0.0,
+                        0.0,
+                        0.5 * (floor + roof) - h,
+                        [carbody_length, 2.8, roof - floor],
+                        // A saturated livery blue, half transparent so that the
+                        // bogies show through: no other shape in the scene has
+                        // a colour like it.
+                        color(0.15, 0.35, 0.8, 0.6),
                     ));
                 }
-            } else {
-                entity.cubes.push(cube(
-                    0.0,
-                    0.0,
-                    0.0,
-                    [bogie_length, 2.3, 0.45],
-                    color(0.55, 0.2, 0.15, 0.9),
-                ));
+                BodyKind::Wheelset => {
+                    let wheel = color(0.25, 0.25, 0.28, 1.0);
+                    entity
+                        .cylinders
+                        .push(cylinder(0.0, 0.18, 2.0, color(0.4, 0.4, 0.42, 1.0)));
+                    for side in [1.0, -1.0] {
+                        entity.cylinders.push(cylinder(
+                            side * settings.rail_offset_m,
+                            2.0 * r,
+                            0.14,
+                            wheel,
+                        ));
+                    }
+                }
+                BodyKind::Bogie => {
+                    entity.cubes.push(cube(
+                        0.0,
+                        0.0,
+                        0.0,
+                        [bogie_length, 2.3, 0.45],
+                        color(0.55, 0.2, 0.15, 0.9),
+                    ));
+                }
+                BodyKind::SprungMass => {
+                    // A block over the axle (the quarter car's sprung mass,
+                    // the single wheelset's frame), amber: no other shape
+                    // has that colour.
+                    entity.cubes.push(cube(
+                        0.0,
+                        0.0,
+                        0.0,
+                        [1.6, 2.2, 0.5],
+                        color(0.9, 0.6, 0.1, 0.9),
+                    ));
+                }
             }
             entity
         })

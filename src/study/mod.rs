@@ -11,11 +11,13 @@
 //!
 //! [`kpi`] computes the quantities engineers judge a passage by from a
 //! recording; [`table`] holds the results table; [`slurm`] writes the
-//! Slurm array job that runs a sweep on a cluster.
+//! Slurm array job that runs a sweep on a cluster; [`spectrum`] gives the
+//! amplitude spectrum of a recorded signal and its peaks.
 
 pub mod calibrate;
 pub mod kpi;
 pub mod slurm;
+pub mod spectrum;
 pub mod table;
 
 use std::collections::BTreeMap;

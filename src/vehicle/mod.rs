@@ -1,11 +1,17 @@
-//! The vehicle: carbody, two bogie frames and four wheelsets (docs/model.md).
+//! The vehicle: its bodies, DOFs and suspensions, by the topology its file
+//! chooses (docs/vehicles.md): `two_bogie` (carbody, two bogie frames, four
+//! wheelsets; docs/model.md), `two_axle` (carbody on two wheelsets),
+//! `single_wheelset` (a wheelset under a frame that runs along the track)
+//! and `quarter_car` (a sprung mass on a wheelset, vertical motion only).
 //!
 //! Bodies move in a reference frame that follows the track centreline at the
 //! running speed `v`. Each body's coordinates are relative to its nominal
 //! place in that frame at its own position `s` along the track:
 //! `[x, y, z, roll, pitch, yaw]` for carbody and bogies; wheelsets have no
 //! `x` and their pitch slot holds the spin perturbation `β` (the rotation
-//! about the axle beyond the nominal rolling `v t / r0`). Rotations are small
+//! about the axle beyond the nominal rolling `v t / r0`). A topology may hold
+//! slots of a body (no DOF: the body keeps its nominal place there, and the
+//! forces on it there are taken by the guidance). Rotations are small
 //! (linear kinematics of the attachment points). The equations of motion of
 //! each body in the track frame, with curvature `κ` and cant roll `φt` at the
 //! body's `s`, are
@@ -32,24 +38,8 @@ use crate::track::alignment::Alignment;
 /// Standard gravity [m/s²].
 pub const GRAVITY_M_S2: f64 = 9.81;
 
-/// Index of the carbody.
-pub const CARBODY: usize = 0;
-/// Indices of the bogies, front first.
-pub const BOGIES: [usize; 2] = [1, 2];
-/// Indices of the wheelsets, front first.
-pub const WHEELSETS: [usize; 4] = [3, 4, 5, 6];
-/// Number of bodies.
-pub const BODY_COUNT: usize = 7;
-/// Names of the bodies as used in recordings (`/vehicle/<name>`).
-pub const BODY_NAMES: [&str; BODY_COUNT] = [
-    "carbody",
-    "bogie_1",
-    "bogie_2",
-    "wheelset_1",
-    "wheelset_2",
-    "wheelset_3",
-    "wheelset_4",
-];
+/// Names of the wheelsets as used in recordings (`/vehicle/<name>`), front first.
+const WHEELSET_NAMES: [&str; 4] = ["wheelset_1", "wheelset_2", "wheelset_3", "wheelset_4"];
 
 /// Coordinate slots of a body.
 pub mod slot {
@@ -67,16 +57,36 @@ pub mod slot {
     pub const YAW: usize = 5;
 }
 
+/// What a body is: it decides how the replay draws it and how its pitch
+/// slot is read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyKind {
+    /// A carbody (two-bogie and two-axle vehicles).
+    Carbody,
+    /// A bogie frame.
+    Bogie,
+    /// A wheelset: its pitch slot is the spin perturbation.
+    Wheelset,
+    /// A mass that moves only vertically: the quarter car's sprung mass, the
+    /// single wheelset's frame.
+    SprungMass,
+}
+
 /// A body's place and inertia.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Body {
-    /// Longitudinal position of the centre of gravity ahead of the carbody's [m].
+    /// Its name in recordings (`/vehicle/<name>`) and replay frames.
+    pub name: &'static str,
+    /// What it is.
+    pub kind: BodyKind,
+    /// Longitudinal position of the centre of gravity ahead of the vehicle's
+    /// reference point (the carbody's centre) [m].
     pub x_offset_m: f64,
     /// Height of the centre of gravity above the rail top [m].
     pub cg_height_m: f64,
     /// Mass [kg].
     pub mass_kg: f64,
-    /// Inertias about x, y, z [kg m²].
+    /// Inertias about x, y, z [kg m²] (zero where the rotation is held).
     pub inertia_kg_m2: [f64; 3],
 }
 
@@ -117,17 +127,20 @@ pub struct LateralBumpStop {
     pub stiffness_n_per_m: f64,
 }
 
-/// The seven-body vehicle.
+/// The vehicle of a vehicle file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Vehicle {
-    bodies: [Body; BODY_COUNT],
+    topology: &'static str,
+    bodies: Vec<Body>,
     elements: Vec<Element>,
     bump_stops: Vec<LateralBumpStop>,
     /// DOF index of each body's slot, `None` where constrained.
-    dof: [[Option<usize>; 6]; BODY_COUNT],
+    dof: Vec<[Option<usize>; 6]>,
     dof_count: usize,
     mass_diagonal: Vec<f64>,
     wheel_radius_m: f64,
+    /// The wheelsets' bodies, front first.
+    wheelsets: Vec<usize>,
 }
 
 /// Small-angle displacement of a body-fixed point `r` from the body's
@@ -148,50 +161,288 @@ fn cross(r: [f64; 3], f: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// Every slot free.
+const ALL_FREE: [bool; 6] = [true; 6];
+/// A wheelset's slots: all but the longitudinal translation.
+const WHEELSET_FREE: [bool; 6] = [false, true, true, true, true, true];
+/// Only the vertical translation.
+const VERTICAL_ONLY: [bool; 6] = [false, false, true, false, false, false];
+
+fn rigid(name: &'static str, kind: BodyKind, b: &params::RigidBody, x: f64) -> Body {
+    Body {
+        name,
+        kind,
+        x_offset_m: x,
+        cg_height_m: b.cg_height_m.get(),
+        mass_kg: b.mass_kg.get(),
+        inertia_kg_m2: [
+            b.roll_inertia_kg_m2.get(),
+            b.pitch_inertia_kg_m2.get(),
+            b.yaw_inertia_kg_m2.get(),
+        ],
+    }
+}
+
+fn wheelset(name: &'static str, w: &params::Wheelset, x: f64) -> Body {
+    Body {
+        name,
+        kind: BodyKind::Wheelset,
+        x_offset_m: x,
+        cg_height_m: w.wheel_radius_m.get(),
+        mass_kg: w.mass_kg.get(),
+        inertia_kg_m2: [
+            w.roll_inertia_kg_m2.get(),
+            w.spin_inertia_kg_m2.get(),
+            w.yaw_inertia_kg_m2.get(),
+        ],
+    }
+}
+
+fn sprung(name: &'static str, m: &params::SprungMass) -> Body {
+    Body {
+        name,
+        kind: BodyKind::SprungMass,
+        x_offset_m: 0.0,
+        cg_height_m: m.cg_height_m.get(),
+        mass_kg: m.mass_kg.get(),
+        inertia_kg_m2: [0.0; 3],
+    }
+}
+
+fn spring(s: &params::Suspension) -> ([f64; 3], [f64; 3]) {
+    (
+        [
+            s.stiffness_x_n_per_m.get(),
+            s.stiffness_y_n_per_m.get(),
+            s.stiffness_z_n_per_m.get(),
+        ],
+        [
+            s.damping_x_n_s_per_m.get(),
+            s.damping_y_n_s_per_m.get(),
+            s.damping_z_n_s_per_m.get(),
+        ],
+    )
+}
+
+/// The two axle boxes of wheelset `ws` on body `upper`: springs `k`, dampers
+/// `c` at `±y` from the centreline and height `h` above the rail top, each
+/// preloaded by `preload_n`.
+#[allow(clippy::too_many_arguments)]
+fn axle_boxes(
+    elements: &mut Vec<Element>,
+    bodies: &[Body],
+    ws: usize,
+    upper: usize,
+    y: f64,
+    h: f64,
+    (k, c): ([f64; 3], [f64; 3]),
+    preload_n: f64,
+) {
+    let (w, u) = (&bodies[ws], &bodies[upper]);
+    for side in [1.0, -1.0] {
+        elements.push(Element {
+            body_a: ws,
+            point_a_m: [0.0, side * y, h - w.cg_height_m],
+            body_b: upper,
+            point_b_m: [w.x_offset_m - u.x_offset_m, side * y, h - u.cg_height_m],
+            stiffness_n_per_m: k,
+            damping_n_s_per_m: c,
+            preload_n: [0.0, 0.0, preload_n],
+        });
+    }
+}
+
 impl Vehicle {
     /// The vehicle of a vehicle file.
     pub fn new(p: &VehicleParams) -> Self {
+        match p {
+            VehicleParams::TwoBogie(p) => Self::two_bogie(p),
+            VehicleParams::TwoAxle(p) => Self::two_axle(p),
+            VehicleParams::SingleWheelset(p) => Self::single_wheelset(p),
+            VehicleParams::QuarterCar(p) => Self::quarter_car(p),
+        }
+    }
+
+    fn two_bogie(p: &params::TwoBogieParams) -> Self {
         let g = &p.geometry;
         let pivot = g.bogie_pivot_semi_distance_m.get();
         let a = g.semi_wheelbase_m.get();
-        let r0 = p.wheelset.wheel_radius_m.get();
-        let rigid = |b: &params::RigidBody, x: f64| Body {
-            x_offset_m: x,
-            cg_height_m: b.cg_height_m.get(),
-            mass_kg: b.mass_kg.get(),
-            inertia_kg_m2: [
-                b.roll_inertia_kg_m2.get(),
-                b.pitch_inertia_kg_m2.get(),
-                b.yaw_inertia_kg_m2.get(),
-            ],
-        };
         let w = &p.wheelset;
-        let wheelset = |x: f64| Body {
-            x_offset_m: x,
-            cg_height_m: r0,
-            mass_kg: w.mass_kg.get(),
-            inertia_kg_m2: [
-                w.roll_inertia_kg_m2.get(),
-                w.spin_inertia_kg_m2.get(),
-                w.yaw_inertia_kg_m2.get(),
-            ],
-        };
-        let bodies = [
-            rigid(&p.carbody, 0.0),
-            rigid(&p.bogie, pivot),
-            rigid(&p.bogie, -pivot),
-            wheelset(pivot + a),
-            wheelset(pivot - a),
-            wheelset(-pivot + a),
-            wheelset(-pivot - a),
+        let bodies = vec![
+            rigid("carbody", BodyKind::Carbody, &p.carbody, 0.0),
+            rigid("bogie_1", BodyKind::Bogie, &p.bogie, pivot),
+            rigid("bogie_2", BodyKind::Bogie, &p.bogie, -pivot),
+            wheelset(WHEELSET_NAMES[0], w, pivot + a),
+            wheelset(WHEELSET_NAMES[1], w, pivot - a),
+            wheelset(WHEELSET_NAMES[2], w, -pivot + a),
+            wheelset(WHEELSET_NAMES[3], w, -pivot - a),
         ];
+        let (carbody, bogies, wheelsets) = (0, [1, 2], [3, 4, 5, 6]);
+        let m_c = bodies[carbody].mass_kg;
+        let m_b = bodies[bogies[0]].mass_kg;
+        let primary = spring(&p.primary);
+        let (k2, c2) = spring(&p.secondary);
+        let y1 = g.primary_lateral_semi_spacing_m.get();
+        let y2 = g.secondary_lateral_semi_spacing_m.get();
+        let h1 = g.primary_height_m.get();
+        let h2 = g.secondary_height_m.get();
+        // Static loads: each secondary spring carries a quarter of the
+        // carbody, each axle box a quarter of a bogie's share.
+        let secondary_preload = m_c * GRAVITY_M_S2 / 4.0;
+        let primary_preload = (m_c / 2.0 + m_b) * GRAVITY_M_S2 / 4.0;
+        let mut elements = Vec::new();
+        for (k, &bogie) in bogies.iter().enumerate() {
+            let xb = bodies[bogie].x_offset_m;
+            let hb = bodies[bogie].cg_height_m;
+            for side in [1.0, -1.0] {
+                elements.push(Element {
+                    body_a: bogie,
+                    point_a_m: [0.0, side * y2, h2 - hb],
+                    body_b: carbody,
+                    point_b_m: [xb, side * y2, h2 - bodies[carbody].cg_height_m],
+                    stiffness_n_per_m: k2,
+                    damping_n_s_per_m: c2,
+                    preload_n: [0.0, 0.0, secondary_preload],
+                });
+            }
+            for &ws in &wheelsets[2 * k..2 * k + 2] {
+                axle_boxes(
+                    &mut elements,
+                    &bodies,
+                    ws,
+                    bogie,
+                    y1,
+                    h1,
+                    primary,
+                    primary_preload,
+                );
+            }
+        }
+        let bump_stops = bogies
+            .iter()
+            .map(|&bogie| LateralBumpStop {
+                body_a: bogie,
+                point_a_m: [0.0, 0.0, h2 - bodies[bogie].cg_height_m],
+                body_b: carbody,
+                point_b_m: [
+                    bodies[bogie].x_offset_m,
+                    0.0,
+                    h2 - bodies[carbody].cg_height_m,
+                ],
+                gap_m: p.lateral_bump_stop.gap_m.get(),
+                stiffness_n_per_m: p.lateral_bump_stop.stiffness_n_per_m.get(),
+            })
+            .collect();
+        let free = [ALL_FREE, ALL_FREE, ALL_FREE]
+            .into_iter()
+            .chain([WHEELSET_FREE; 4]);
+        Self::assemble(
+            "two_bogie",
+            bodies,
+            &free.collect::<Vec<_>>(),
+            elements,
+            bump_stops,
+        )
+    }
 
-        let mut dof = [[None; 6]; BODY_COUNT];
+    fn two_axle(p: &params::TwoAxleParams) -> Self {
+        let g = &p.geometry;
+        let a = g.semi_wheelbase_m.get();
+        let bodies = vec![
+            rigid("carbody", BodyKind::Carbody, &p.carbody, 0.0),
+            wheelset(WHEELSET_NAMES[0], &p.wheelset, a),
+            wheelset(WHEELSET_NAMES[1], &p.wheelset, -a),
+        ];
+        // Each of the four axle boxes carries a quarter of the carbody.
+        let preload = bodies[0].mass_kg * GRAVITY_M_S2 / 4.0;
+        let mut elements = Vec::new();
+        for ws in [1, 2] {
+            axle_boxes(
+                &mut elements,
+                &bodies,
+                ws,
+                0,
+                g.primary_lateral_semi_spacing_m.get(),
+                g.primary_height_m.get(),
+                spring(&p.primary),
+                preload,
+            );
+        }
+        let free = [ALL_FREE, WHEELSET_FREE, WHEELSET_FREE];
+        Self::assemble("two_axle", bodies, &free, elements, Vec::new())
+    }
+
+    fn single_wheelset(p: &params::SingleWheelsetParams) -> Self {
+        let g = &p.geometry;
+        let bodies = vec![
+            sprung("frame", &p.frame),
+            wheelset(WHEELSET_NAMES[0], &p.wheelset, 0.0),
+        ];
+        // Each axle box carries half the frame.
+        let preload = bodies[0].mass_kg * GRAVITY_M_S2 / 2.0;
+        let mut elements = Vec::new();
+        axle_boxes(
+            &mut elements,
+            &bodies,
+            1,
+            0,
+            g.primary_lateral_semi_spacing_m.get(),
+            g.primary_height_m.get(),
+            spring(&p.primary),
+            preload,
+        );
+        let free = [VERTICAL_ONLY, WHEELSET_FREE];
+        Self::assemble("single_wheelset", bodies, &free, elements, Vec::new())
+    }
+
+    fn quarter_car(p: &params::QuarterCarParams) -> Self {
+        let w = &p.wheelset;
+        let bodies = vec![
+            sprung("sprung_mass", &p.sprung_mass),
+            Body {
+                name: WHEELSET_NAMES[0],
+                kind: BodyKind::Wheelset,
+                x_offset_m: 0.0,
+                cg_height_m: w.wheel_radius_m.get(),
+                mass_kg: w.mass_kg.get(),
+                inertia_kg_m2: [0.0; 3],
+            },
+        ];
+        let k = p.primary.stiffness_z_n_per_m.get();
+        let c = p.primary.damping_z_n_s_per_m.get();
+        // One spring–damper over each wheel's running circle, each carrying
+        // half the sprung mass; with every rotation held, where they act
+        // across the track does not matter.
+        let preload = bodies[0].mass_kg * GRAVITY_M_S2 / 2.0;
+        let mut elements = Vec::new();
+        axle_boxes(
+            &mut elements,
+            &bodies,
+            1,
+            0,
+            0.5 * crate::track::alignment::CANT_BASE_M,
+            w.wheel_radius_m.get(),
+            ([0.0, 0.0, k], [0.0, 0.0, c]),
+            preload,
+        );
+        let free = [VERTICAL_ONLY, VERTICAL_ONLY];
+        Self::assemble("quarter_car", bodies, &free, elements, Vec::new())
+    }
+
+    /// Numbers the free slots body by body and gathers their masses.
+    fn assemble(
+        topology: &'static str,
+        bodies: Vec<Body>,
+        free: &[[bool; 6]],
+        elements: Vec<Element>,
+        bump_stops: Vec<LateralBumpStop>,
+    ) -> Self {
+        let mut dof = vec![[None; 6]; bodies.len()];
         let mut n = 0;
         let mut mass_diagonal = Vec::new();
-        for (b, body) in bodies.iter().enumerate() {
-            for (s, d) in dof[b].iter_mut().enumerate() {
-                if WHEELSETS.contains(&b) && s == slot::X {
+        for ((body, slots), free) in bodies.iter().zip(dof.iter_mut()).zip(free) {
+            for (s, d) in slots.iter_mut().enumerate() {
+                if !free[s] {
                     continue;
                 }
                 *d = Some(n);
@@ -203,97 +454,41 @@ impl Vehicle {
                 });
             }
         }
-
-        let m_c = bodies[CARBODY].mass_kg;
-        let m_b = bodies[BOGIES[0]].mass_kg;
-        let spring = |s: &params::Suspension| {
-            (
-                [
-                    s.stiffness_x_n_per_m.get(),
-                    s.stiffness_y_n_per_m.get(),
-                    s.stiffness_z_n_per_m.get(),
-                ],
-                [
-                    s.damping_x_n_s_per_m.get(),
-                    s.damping_y_n_s_per_m.get(),
-                    s.damping_z_n_s_per_m.get(),
-                ],
-            )
-        };
-        let (k1, c1) = spring(&p.primary);
-        let (k2, c2) = spring(&p.secondary);
-        let y1 = g.primary_lateral_semi_spacing_m.get();
-        let y2 = g.secondary_lateral_semi_spacing_m.get();
-        let h1 = g.primary_height_m.get();
-        let h2 = g.secondary_height_m.get();
-        // Static loads: each secondary spring carries a quarter of the
-        // carbody, each axle box a quarter of a bogie's share.
-        let secondary_preload = m_c * GRAVITY_M_S2 / 4.0;
-        let primary_preload = (m_c / 2.0 + m_b) * GRAVITY_M_S2 / 4.0;
-        let mut elements = Vec::new();
-        for (k, &bogie) in BOGIES.iter().enumerate() {
-            let xb = bodies[bogie].x_offset_m;
-            let hb = bodies[bogie].cg_height_m;
-            for side in [1.0, -1.0] {
-                elements.push(Element {
-                    body_a: bogie,
-                    point_a_m: [0.0, side * y2, h2 - hb],
-                    body_b: CARBODY,
-                    point_b_m: [xb, side * y2, h2 - bodies[CARBODY].cg_height_m],
-                    stiffness_n_per_m: k2,
-                    damping_n_s_per_m: c2,
-                    preload_n: [0.0, 0.0, secondary_preload],
-                });
-            }
-            for &ws in &WHEELSETS[2 * k..2 * k + 2] {
-                let xw = bodies[ws].x_offset_m;
-                for side in [1.0, -1.0] {
-                    elements.push(Element {
-                        body_a: ws,
-                        point_a_m: [0.0, side * y1, h1 - r0],
-                        body_b: bogie,
-                        point_b_m: [xw - xb, side * y1, h1 - hb],
-                        stiffness_n_per_m: k1,
-                        damping_n_s_per_m: c1,
-                        preload_n: [0.0, 0.0, primary_preload],
-                    });
-                }
-            }
-        }
-        let bump_stops = BOGIES
-            .iter()
-            .map(|&bogie| LateralBumpStop {
-                body_a: bogie,
-                point_a_m: [0.0, 0.0, h2 - bodies[bogie].cg_height_m],
-                body_b: CARBODY,
-                point_b_m: [
-                    bodies[bogie].x_offset_m,
-                    0.0,
-                    h2 - bodies[CARBODY].cg_height_m,
-                ],
-                gap_m: p.lateral_bump_stop.gap_m.get(),
-                stiffness_n_per_m: p.lateral_bump_stop.stiffness_n_per_m.get(),
-            })
+        let wheelsets: Vec<usize> = (0..bodies.len())
+            .filter(|&b| bodies[b].kind == BodyKind::Wheelset)
             .collect();
+        let wheel_radius_m = bodies[wheelsets[0]].cg_height_m;
         Self {
+            topology,
             bodies,
             elements,
             bump_stops,
             dof,
             dof_count: n,
             mass_diagonal,
-            wheel_radius_m: r0,
+            wheel_radius_m,
+            wheelsets,
         }
     }
 
-    /// Number of DOFs (38: 6 + 2 × 6 + 4 × 5).
+    /// The topology, as the vehicle file spells it (`two_bogie`, ...).
+    pub fn topology(&self) -> &'static str {
+        self.topology
+    }
+
+    /// Number of DOFs (two-bogie: 38 = 6 + 2 × 6 + 4 × 5).
     pub fn dof_count(&self) -> usize {
         self.dof_count
     }
 
-    /// The bodies.
-    pub fn bodies(&self) -> &[Body; BODY_COUNT] {
+    /// The bodies: the upper bodies first, then the wheelsets front to back.
+    pub fn bodies(&self) -> &[Body] {
         &self.bodies
+    }
+
+    /// Whether body `b` is a wheelset.
+    pub fn is_wheelset(&self, b: usize) -> bool {
+        self.bodies[b].kind == BodyKind::Wheelset
     }
 
     /// The suspension elements.
@@ -303,13 +498,13 @@ impl Vehicle {
 
     /// The wheelsets' bodies, front to back.
     pub fn wheelsets(&self) -> &[usize] {
-        &WHEELSETS
+        &self.wheelsets
     }
 
     /// The wheelsets' spin-perturbation DOFs, on whose angle no force
     /// depends (the static solve finds their steady rate instead).
     pub fn spin_dofs(&self) -> Vec<usize> {
-        WHEELSETS
+        self.wheelsets
             .iter()
             .filter_map(|&w| self.dof(w, slot::PITCH))
             .collect()
@@ -353,24 +548,26 @@ impl Vehicle {
         self.bodies.iter().map(|b| b.mass_kg).sum()
     }
 
-    /// Static vertical load of one wheel on level straight track [N].
+    /// Static vertical load of one wheel on level straight track [N]: every
+    /// topology is symmetric, so each wheel carries an equal share.
     pub fn static_wheel_load_n(&self) -> f64 {
-        self.total_mass_kg() * GRAVITY_M_S2 / 8.0
+        self.total_mass_kg() * GRAVITY_M_S2 / (2 * self.wheelsets.len()) as f64
     }
 
     fn get(&self, q: &[f64], body: usize) -> ([f64; 3], [f64; 3]) {
         let v = |s: usize| self.dof[body][s].map_or(0.0, |d| q[d]);
         let u = [v(0), v(1), v(2)];
         // A wheelset's pitch slot is its spin: the axle boxes do not turn with it.
-        let pitch = if WHEELSETS.contains(&body) { 0.0 } else { v(4) };
+        let pitch = if self.is_wheelset(body) { 0.0 } else { v(4) };
         (u, [v(3), pitch, v(5)])
     }
 
     fn add_force(&self, out: &mut [f64], body: usize, r: [f64; 3], f: [f64; 3]) {
         let m = cross(r, f);
         let gen = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        let wheelset = self.is_wheelset(body);
         for (s, value) in gen.iter().enumerate() {
-            if WHEELSETS.contains(&body) && s == slot::PITCH {
+            if wheelset && s == slot::PITCH {
                 continue;
             }
             if let Some(d) = self.dof[body][s] {
@@ -378,7 +575,6 @@ impl Vehicle {
             }
         }
     }
-
     /// Adds the generalized forces of the suspensions and bump stops at
     /// displacements `q` and velocities `qd` to `out`.
     pub fn add_suspension_forces(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
@@ -445,85 +641,193 @@ mod tests {
     use super::*;
     use crate::track::alignment::Segment;
 
-    pub(crate) fn benchmark() -> Vehicle {
-        let text = include_str!("../../scenarios/vehicles/manchester_benchmark.json");
+    fn shipped(text: &str) -> Vehicle {
         let p: VehicleParams = serde_json::from_str(text).unwrap();
         Vehicle::new(&p)
+    }
+
+    fn benchmark() -> Vehicle {
+        shipped(include_str!(
+            "../../scenarios/vehicles/manchester_benchmark.json"
+        ))
+    }
+
+    fn quarter_car() -> Vehicle {
+        shipped(include_str!(
+            "../../scenarios/vehicles/railfe_quarter_car.json"
+        ))
+    }
+
+    fn single_wheelset() -> Vehicle {
+        shipped(include_str!(
+            "../../scenarios/vehicles/manchester_single_wheelset.json"
+        ))
+    }
+
+    fn every_topology() -> Vec<Vehicle> {
+        vec![benchmark(), quarter_car(), single_wheelset()]
     }
 
     #[test]
     fn dof_count_and_masses() {
         let v = benchmark();
+        assert_eq!(v.topology(), "two_bogie");
         assert_eq!(v.dof_count(), 38);
         assert_eq!(v.mass_diagonal().len(), 38);
         // docs/model.md: 32000 + 2 × 2615 + 4 × 1813 kg.
         assert!((v.total_mass_kg() - 44482.0).abs() < 1e-9);
-        assert_eq!(v.dof(WHEELSETS[0], slot::X), None);
+        assert_eq!(v.dof(v.wheelsets()[0], slot::X), None);
         assert_eq!(v.elements().len(), 12);
+        let names: Vec<&str> = v.bodies().iter().map(|b| b.name).collect();
+        assert_eq!(
+            names,
+            [
+                "carbody",
+                "bogie_1",
+                "bogie_2",
+                "wheelset_1",
+                "wheelset_2",
+                "wheelset_3",
+                "wheelset_4"
+            ]
+        );
+    }
+
+    #[test]
+    fn the_other_topologies_have_their_bodies_and_dofs() {
+        // docs/vehicles.md: the quarter car moves its two masses vertically
+        // only; the single wheelset has the wheelset's five DOFs and the
+        // frame's vertical one.
+        let q = quarter_car();
+        assert_eq!(q.topology(), "quarter_car");
+        assert_eq!(q.dof_count(), 2);
+        assert_eq!(q.wheelsets(), &[1]);
+        assert!(q.spin_dofs().is_empty());
+        let names: Vec<&str> = q.bodies().iter().map(|b| b.name).collect();
+        assert_eq!(names, ["sprung_mass", "wheelset_1"]);
+        for b in 0..2 {
+            for s in 0..6 {
+                assert_eq!(q.dof(b, s).is_some(), s == slot::Z, "body {b} slot {s}");
+            }
+        }
+        let w = single_wheelset();
+        assert_eq!(w.topology(), "single_wheelset");
+        assert_eq!(w.dof_count(), 6);
+        assert_eq!(w.spin_dofs().len(), 1);
+        assert_eq!(w.dof(0, slot::Y), None);
+        assert_eq!(w.dof(0, slot::YAW), None);
+        assert!(w.dof(1, slot::Y).is_some() && w.dof(1, slot::YAW).is_some());
     }
 
     #[test]
     fn nominal_position_is_in_equilibrium_on_rigid_rails() {
         // At rest in the nominal position on level straight track, the
-        // preloaded suspensions balance gravity on carbody and bogies; each
-        // wheelset needs from the rails its share of the vehicle's weight.
-        let v = benchmark();
+        // preloaded suspensions balance gravity on every body above the
+        // wheelsets; each wheelset needs from the rails its share of the
+        // vehicle's weight, twice the static wheel load.
         let a = Alignment::new(vec![Segment::straight(200.0)], 1.5);
-        let q = vec![0.0; v.dof_count()];
-        let mut f = vec![0.0; v.dof_count()];
-        v.add_suspension_forces(&q, &q, &mut f);
-        v.add_frame_forces(&a, 100.0, 22.0, &mut f);
-        for b in [CARBODY, BOGIES[0], BOGIES[1]] {
-            for s in 0..6 {
-                let d = v.dof(b, s).unwrap();
-                assert!(f[d].abs() < 1e-6, "body {b} slot {s}: {}", f[d]);
+        for v in every_topology() {
+            let q = vec![0.0; v.dof_count()];
+            let mut f = vec![0.0; v.dof_count()];
+            v.add_suspension_forces(&q, &q, &mut f);
+            v.add_frame_forces(&a, 100.0, 22.0, &mut f);
+            for b in 0..v.bodies().len() {
+                for s in 0..6 {
+                    let Some(d) = v.dof(b, s) else { continue };
+                    let want = if v.is_wheelset(b) && s == slot::Z {
+                        -2.0 * v.static_wheel_load_n()
+                    } else {
+                        0.0
+                    };
+                    assert!(
+                        (f[d] - want).abs() < 1e-6,
+                        "{} body {b} slot {s}: {} vs {want}",
+                        v.topology(),
+                        f[d]
+                    );
+                }
             }
         }
-        for &w in &WHEELSETS {
-            let fz = f[v.dof(w, slot::Z).unwrap()];
-            assert!((fz + 2.0 * v.static_wheel_load_n()).abs() < 1e-6, "{fz}");
-            assert!(f[v.dof(w, slot::ROLL).unwrap()].abs() < 1e-6);
-        }
-        // the Manchester Benchmark masses: 44482 kg × 9.81 / 8 = 54546 N per wheel.
-        assert!((v.static_wheel_load_n() - 54546.05).abs() < 0.01);
+        // By hand, from the vehicle files' masses:
+        // the Manchester Benchmark: 44482 kg × 9.81 / 8 = 54546.05 N per wheel;
+        assert!((benchmark().static_wheel_load_n() - 54546.05).abs() < 0.01);
+        // railFE's quarter car, per wheel: (37000/8 + 1184.3/2) kg × 9.81
+        // = 5217.15 kg × 9.81 = 51180.24 N;
+        assert!((quarter_car().static_wheel_load_n() - 51180.24).abs() < 0.01);
+        // the single wheelset carries the Manchester Benchmark's share,
+        // (32000/4 + 2615/2 + 1813) kg × 9.81 / 2 = 54546.05 N.
+        assert!((single_wheelset().static_wheel_load_n() - 54546.05).abs() < 0.01);
     }
 
     #[test]
     fn suspension_forces_are_conservative_and_balanced() {
         // A rigid translation of the whole vehicle strains nothing; the
         // stiffness seen by a single displaced body is symmetric.
-        let v = benchmark();
-        let n = v.dof_count();
-        let mut q = vec![0.0; n];
-        for b in 0..BODY_COUNT {
+        for v in every_topology() {
+            let n = v.dof_count();
+            let bodies = 0..v.bodies().len();
+            // Translated along every axis all bodies are free along (the
+            // single wheelset's frame is held laterally).
+            let mut q = vec![0.0; n];
             for s in [slot::Y, slot::Z] {
-                q[v.dof(b, s).unwrap()] = 0.01;
+                if bodies.clone().all(|b| v.dof(b, s).is_some()) {
+                    for b in bodies.clone() {
+                        q[v.dof(b, s).unwrap()] = 0.01;
+                    }
+                }
+            }
+            assert!(q.iter().any(|&x| x != 0.0), "{}", v.topology());
+            let zero = vec![0.0; n];
+            let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+            v.add_suspension_forces(&zero, &zero, &mut f0);
+            v.add_suspension_forces(&q, &zero, &mut f1);
+            for d in 0..n {
+                assert!((f1[d] - f0[d]).abs() < 1e-6, "{} dof {d}", v.topology());
+            }
+            // Symmetric stiffness: K_ij = K_ji by finite differences.
+            let h = 1e-6;
+            let column = |j: usize| {
+                let mut qj = vec![0.0; n];
+                qj[j] = h;
+                let mut f = vec![0.0; n];
+                v.add_suspension_forces(&qj, &zero, &mut f);
+                f.iter()
+                    .zip(&f0)
+                    .map(|(a, b)| -(a - b) / h)
+                    .collect::<Vec<_>>()
+            };
+            let cols: Vec<Vec<f64>> = (0..n).map(column).collect();
+            for i in 0..n {
+                for j in 0..n {
+                    let scale = cols[i][i].abs().max(cols[j][j].abs()).max(1.0);
+                    assert!(
+                        (cols[j][i] - cols[i][j]).abs() < 1e-6 * scale,
+                        "{} K[{i},{j}]",
+                        v.topology()
+                    );
+                }
             }
         }
-        let zero = vec![0.0; n];
-        let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+    }
+
+    #[test]
+    fn quarter_car_stiffness_is_two_primary_springs() {
+        // The quarter car's 2 × 2 stiffness between sprung mass (DOF 0) and
+        // wheelset (DOF 1) is that of its two axle-box springs in parallel,
+        // [[2k, −2k], [−2k, 2k]] with k = 1.2 MN/m (railFE's primary spring).
+        let v = quarter_car();
+        let zero = [0.0; 2];
+        let mut f0 = [0.0; 2];
         v.add_suspension_forces(&zero, &zero, &mut f0);
-        v.add_suspension_forces(&q, &zero, &mut f1);
-        for d in 0..n {
-            assert!((f1[d] - f0[d]).abs() < 1e-6, "dof {d}");
-        }
-        // Symmetric stiffness: K_ij = K_ji by finite differences.
-        let h = 1e-6;
-        let column = |j: usize| {
-            let mut qj = vec![0.0; n];
-            qj[j] = h;
-            let mut f = vec![0.0; n];
-            v.add_suspension_forces(&qj, &zero, &mut f);
-            f.iter()
-                .zip(&f0)
-                .map(|(a, b)| -(a - b) / h)
-                .collect::<Vec<_>>()
-        };
-        let cols: Vec<Vec<f64>> = (0..n).map(column).collect();
-        for i in 0..n {
-            for j in 0..n {
-                let scale = cols[i][i].abs().max(cols[j][j].abs()).max(1.0);
-                assert!((cols[j][i] - cols[i][j]).abs() < 1e-6 * scale, "K[{i},{j}]");
+        let k = 2.0 * 1.2e6;
+        for (j, want) in [[k, -k], [-k, k]].iter().enumerate() {
+            let mut q = [0.0; 2];
+            q[j] = 1e-3;
+            let mut f = [0.0; 2];
+            v.add_suspension_forces(&q, &zero, &mut f);
+            for i in 0..2 {
+                let kij = -(f[i] - f0[i]) / 1e-3;
+                assert!((kij - want[i]).abs() < 1e-6 * k, "K[{i},{j}] = {kij}");
             }
         }
     }
@@ -547,7 +851,9 @@ mod tests {
         let speed = 80.0 / 3.6;
         let mut f = vec![0.0; v.dof_count()];
         v.add_frame_forces(&a, 250.0, speed, &mut f);
-        let total_y: f64 = (0..BODY_COUNT).map(|b| f[v.dof(b, slot::Y).unwrap()]).sum();
+        let total_y: f64 = (0..v.bodies().len())
+            .map(|b| f[v.dof(b, slot::Y).unwrap()])
+            .sum();
         let want = -v.total_mass_kg() * speed * speed / r;
         assert!(
             (total_y - want).abs() < 1e-6 * want.abs(),

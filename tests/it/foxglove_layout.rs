@@ -11,7 +11,6 @@ use std::path::Path;
 use prost_reflect::{DescriptorPool, MessageDescriptor};
 use trackdyn::record::schemas::{BodyState, SleeperArray, SleeperState, WheelRailContact};
 use trackdyn::record::RecordedMessage;
-use trackdyn::vehicle::BODY_NAMES;
 
 const LAYOUT: &str = include_str!("../../examples/foxglove/paper_turnout_layout.json");
 const SCENARIO: &str = "scenarios/paper_turnout_diverging_80kmh_coupled.json";
@@ -112,7 +111,16 @@ fn every_panel_is_a_studio_panel_and_every_plotted_path_exists() {
                 assert!(title.ends_with("[N]"), "{id}: title {title} has no unit");
             }
             "3D" => {
-                assert!(BODY_NAMES.contains(&config["followTf"].as_str().unwrap()));
+                // The frame followed is one of the scenario's vehicle's bodies.
+                let loaded =
+                    trackdyn::scenario::load(&Path::new(crate::util::ROOT).join(SCENARIO)).unwrap();
+                let vehicle =
+                    trackdyn::vehicle::Vehicle::new(loaded.scenario.vehicle.as_ref().unwrap());
+                let followed = config["followTf"].as_str().unwrap();
+                assert!(
+                    vehicle.bodies().iter().any(|b| b.name == followed),
+                    "{followed}"
+                );
                 assert_eq!(config["topics"]["/tf"]["visible"], true);
                 assert_eq!(config["topics"]["/scene"]["visible"], true);
                 // The URDF holds the same vehicle as /scene: shown, it

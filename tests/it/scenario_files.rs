@@ -286,7 +286,8 @@ fn vehicle_file_is_valid_and_strict() {
     )
     .unwrap();
     let p: trackdyn::vehicle::VehicleParams = serde_json::from_str(&text).unwrap();
-    assert!(p.reference.contains("Iwnicki"));
+    assert!(p.reference().contains("Iwnicki"));
+    assert_eq!(p.topology(), "two_bogie");
     let bad = text.replace("\"gap_m\": 0.025", "\"gap_m\": 0.025, \"gap_mm\": 25");
     assert!(serde_json::from_str::<trackdyn::vehicle::VehicleParams>(&bad).is_err());
     let bad = text.replace(
