@@ -788,15 +788,17 @@ mod tests {
         }
         use crate::study::spectrum::Spectrum;
         let low = Spectrum::of(&z_s, 1000.0, 10.0).peaks(0.5, 10.0, 1.0)[0];
-        // The wheelset's first 2 s: 0.5 Hz bins.
+        // The wheelset's first 2 s: 0.5 Hz bins. Measured: 2.563 Hz against
+        // 2.562 Hz, 239.5 Hz against 239.2 Hz (k_t = 2.67 GN/m); within 0.5 %
+        // (the explicit scheme's period error at ω Δt = 0.15 is 0.1 %).
         let high = Spectrum::of(&z_w[..2000], 1000.0, 500.0).peaks(20.0, 500.0, 20.0)[0];
         assert!(
-            (low.frequency_hz - f_low).abs() < 0.01 * f_low,
+            (low.frequency_hz - f_low).abs() < 0.005 * f_low,
             "{} Hz, two-DOF formula {f_low} Hz",
             low.frequency_hz
         );
         assert!(
-            (high.frequency_hz - f_high).abs() < 0.01 * f_high,
+            (high.frequency_hz - f_high).abs() < 0.005 * f_high,
             "{} Hz, two-DOF formula {f_high} Hz",
             high.frequency_hz
         );

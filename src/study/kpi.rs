@@ -343,8 +343,13 @@ fn static_wheel_load_n(metadata: &[(String, BTreeMap<String, String>)]) -> Optio
         .find(|(name, _)| name == "scenario")
         .and_then(|(_, m)| m.get("json"))?;
     let value: serde_json::Value = serde_json::from_str(json).ok()?;
-    let params: crate::vehicle::VehicleParams =
-        serde_json::from_value(value.get("vehicle")?.clone()).ok()?;
+    let mut vehicle = value.get("vehicle")?.clone();
+    // Recordings made before vehicle files named their topology are all of
+    // the two-bogie vehicle.
+    if let Some(map) = vehicle.as_object_mut() {
+        map.entry("topology").or_insert_with(|| "two_bogie".into());
+    }
+    let params: crate::vehicle::VehicleParams = serde_json::from_value(vehicle).ok()?;
     Some(crate::vehicle::Vehicle::new(&params).static_wheel_load_n())
 }
 
@@ -558,6 +563,30 @@ fn assemble(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn static_wheel_load_comes_from_the_recorded_vehicle_of_any_topology() {
+        let metadata = |vehicle: serde_json::Value| {
+            let json = serde_json::json!({ "vehicle": vehicle }).to_string();
+            vec![(
+                "scenario".to_owned(),
+                BTreeMap::from([("json".to_owned(), json)]),
+            )]
+        };
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/vehicles");
+        let file = |name: &str| -> serde_json::Value {
+            serde_json::from_str(&std::fs::read_to_string(root.join(name)).unwrap()).unwrap()
+        };
+        // By hand: railFE's quarter car (9250 + 1184.3) kg × 9.81 / 2.
+        let q = static_wheel_load_n(&metadata(file("railfe_quarter_car.json"))).unwrap();
+        assert!((q - 51180.24).abs() < 0.01, "{q}");
+        // A recording from before vehicle files named their topology is of
+        // the Manchester Benchmark: 44482 kg × 9.81 / 8.
+        let mut old = file("manchester_benchmark.json");
+        old.as_object_mut().unwrap().remove("topology");
+        let q = static_wheel_load_n(&metadata(old)).unwrap();
+        assert!((q - 54546.05).abs() < 0.01, "{q}");
+    }
 
     #[test]
     fn sliding_mean_of_a_sine_over_its_wavelength_is_zero() {

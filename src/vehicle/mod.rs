@@ -664,8 +664,30 @@ mod tests {
         ))
     }
 
+    /// A two-axle vehicle for the tests (no published wagon): the Manchester
+    /// Benchmark's carbody on two of its wheelsets 9 m apart, with its
+    /// primary suspension at the axle boxes.
+    const TWO_AXLE_TEST_VEHICLE: &str = r#"{
+        "topology": "two_axle",
+        "name": "test two-axle vehicle",
+        "reference": "Manchester Benchmark bodies and primary suspension (Iwnicki 1998)",
+        "carbody": {"mass_kg": 32000.0, "roll_inertia_kg_m2": 56800.0,
+            "pitch_inertia_kg_m2": 1.97e6, "yaw_inertia_kg_m2": 1.97e6, "cg_height_m": 1.8},
+        "wheelset": {"mass_kg": 1813.0, "roll_inertia_kg_m2": 1120.0,
+            "spin_inertia_kg_m2": 112.0, "yaw_inertia_kg_m2": 1120.0, "wheel_radius_m": 0.46},
+        "geometry": {"semi_wheelbase_m": 4.5, "primary_lateral_semi_spacing_m": 1.0,
+            "primary_height_m": 0.46},
+        "primary": {"stiffness_x_n_per_m": 31391e3, "stiffness_y_n_per_m": 3884e3,
+            "stiffness_z_n_per_m": 1220e3, "damping_x_n_s_per_m": 0.0,
+            "damping_y_n_s_per_m": 0.0, "damping_z_n_s_per_m": 4e3}
+    }"#;
+
+    fn two_axle() -> Vehicle {
+        shipped(TWO_AXLE_TEST_VEHICLE)
+    }
+
     fn every_topology() -> Vec<Vehicle> {
-        vec![benchmark(), quarter_car(), single_wheelset()]
+        vec![benchmark(), two_axle(), quarter_car(), single_wheelset()]
     }
 
     #[test]
@@ -710,6 +732,14 @@ mod tests {
                 assert_eq!(q.dof(b, s).is_some(), s == slot::Z, "body {b} slot {s}");
             }
         }
+        let t = two_axle();
+        assert_eq!(t.topology(), "two_axle");
+        assert_eq!(t.dof_count(), 16);
+        let names: Vec<&str> = t.bodies().iter().map(|b| b.name).collect();
+        assert_eq!(names, ["carbody", "wheelset_1", "wheelset_2"]);
+        assert_eq!(t.bodies()[1].x_offset_m, 4.5);
+        assert_eq!(t.bodies()[2].x_offset_m, -4.5);
+        assert_eq!(t.elements().len(), 4);
         let w = single_wheelset();
         assert_eq!(w.topology(), "single_wheelset");
         assert_eq!(w.dof_count(), 6);
@@ -754,6 +784,8 @@ mod tests {
         // railFE's quarter car, per wheel: (37000/8 + 1184.3/2) kg × 9.81
         // = 5217.15 kg × 9.81 = 51180.24 N;
         assert!((quarter_car().static_wheel_load_n() - 51180.24).abs() < 0.01);
+        // the two-axle test vehicle: (32000 + 2 × 1813) kg × 9.81 / 4 = 87372.765 N;
+        assert!((two_axle().static_wheel_load_n() - 87372.765).abs() < 0.01);
         // the single wheelset carries the Manchester Benchmark's share,
         // (32000/4 + 2615/2 + 1813) kg × 9.81 / 2 = 54546.05 N.
         assert!((single_wheelset().static_wheel_load_n() - 54546.05).abs() < 0.01);
