@@ -546,6 +546,7 @@ impl ContactGeometry {
             );
             let (sp, cp) = pose.roll_rad.sin_cos();
             let mut prev: [Option<f64>; 2] = [None, None];
+            let mut cursor = usize::MAX;
             for (i, &(u, zw)) in self.samples_m.iter().enumerate() {
                 // The wheel point in the track frame (as `wheel_point`, with
                 // the sampled wheel height) and the rail under it.
@@ -556,7 +557,7 @@ impl ContactGeometry {
                 let ur = side.sign() * y - piece.lateral_offset_m;
                 let g = piece
                     .profile
-                    .height_m(ur)
+                    .height_m_walking(ur, &mut cursor)
                     .map(|zr| z - zr - piece.vertical_offset_m);
                 if let (Some(g0), Some(g1), Some(g2)) = (prev[0], prev[1], g) {
                     if g1 < g0 && g1 <= g2 && n < CAP {

@@ -347,6 +347,35 @@ impl Profile {
         Some(self.cubics[self.interval(u_m)].eval(u_m))
     }
 
+    /// [`Self::height_m`] for a sweep of nearby `u` (a contact search's
+    /// samples along the wheel): `cursor` holds the number of points at or
+    /// left of the previous `u` ([`usize::MAX`] before the first), and the
+    /// count for this `u` is found by walking from there, a step or two
+    /// instead of a bucket lookup. The count, and so the height, is the one
+    /// [`Self::height_m`] finds, bit for bit.
+    #[inline]
+    pub fn height_m_walking(&self, u_m: f64, cursor: &mut usize) -> Option<f64> {
+        let (lo, hi) = self.lateral_range_m();
+        if !(lo..=hi).contains(&u_m) {
+            return None;
+        }
+        let u = &self.u_m;
+        let mut c = *cursor;
+        if c > u.len() {
+            c = self.buckets.points_at_or_left_of(u, u_m);
+        } else {
+            while c < u.len() && u[c] <= u_m {
+                c += 1;
+            }
+            while c > 0 && u[c - 1] > u_m {
+                c -= 1;
+            }
+        }
+        *cursor = c;
+        let n = u.len();
+        Some(self.cubics[c.clamp(1, n - 1) - 1].eval(u_m))
+    }
+
     /// Tangent angle `atan(dz/du)` at `u` (rad), interpolated between points.
     pub fn slope_rad(&self, u_m: f64) -> f64 {
         self.lerp(&self.slope_rad, u_m)
@@ -859,6 +888,34 @@ mod tests {
                 assert_eq!(
                     p.buckets.points_at_or_left_of(&p.u_m, u),
                     full,
+                    "{} at u = {u}",
+                    p.name
+                );
+            }
+        }
+    }
+
+    /// The walking search gives the heights of the bucket search bit for
+    /// bit, sweeping either way at a contact search's step, jumping, and
+    /// stepping outside the profile and back.
+    #[test]
+    fn walking_search_equals_the_bucket_search() {
+        let mut rng = crate::random::SplitMix64::new(7);
+        for p in [s1002(), rail_60e1().inclined((1.0f64 / 40.0).atan())] {
+            let (lo, hi) = p.lateral_range_m();
+            let mut probes: Vec<f64> = (0..=2000)
+                .map(|i| lo - 2e-3 + (hi - lo + 4e-3) * i as f64 / 2000.0)
+                .collect();
+            let back: Vec<f64> = probes.iter().rev().copied().collect();
+            probes.extend(back);
+            probes.extend((0..2000).map(|_| lo + (hi - lo) * rng.next_f64()));
+            probes.extend(p.u_m.iter().flat_map(|&u| [u, u.next_down(), u.next_up()]));
+            let mut cursor = usize::MAX;
+            for u in probes {
+                let walked = p.height_m_walking(u, &mut cursor).map(f64::to_bits);
+                assert_eq!(
+                    walked,
+                    p.height_m(u).map(f64::to_bits),
                     "{} at u = {u}",
                     p.name
                 );
