@@ -37,7 +37,7 @@ impl RecordingFile {
         crate::output::check_target(&path).map_err(|e| file_error(&path, e))?;
         let temporary = temporary_path(&path);
         let file = File::create(&temporary).map_err(|e| file_error(&temporary, e))?;
-        let recorder = builder.create(BufWriter::with_capacity(1 << 20, file))?;
+        let recorder = builder.create_threaded(BufWriter::with_capacity(1 << 20, file))?;
         Ok(Self {
             recorder: Some(recorder),
             temporary,

@@ -264,11 +264,302 @@ impl RecorderBuilder {
             })?;
         }
         Ok(McapRecorder {
-            writer,
+            writer: Sink::Inline(Box::new(writer)),
             channels: Vec::new(),
             schema_ids: BTreeMap::new(),
             buffer: Vec::with_capacity(64 * 1024),
         })
+    }
+}
+
+impl RecorderBuilder {
+    /// As [`Self::create`], but the MCAP framing, checksums, zstd and the
+    /// writes to `out` happen on a writer thread of their own: the caller
+    /// encodes each message and hands it over in batches. The file is the
+    /// one [`Self::create`] writes, byte for byte (the thread makes the same
+    /// calls in the same order). Where a second core is free, the recording
+    /// then costs the simulation little more than the encoding.
+    pub fn create_threaded<W: Write + Seek + Send + 'static>(
+        self,
+        out: W,
+    ) -> Result<McapRecorder<W>, RecordError> {
+        let mut recorder = self.create(out)?;
+        let Sink::Inline(writer) = std::mem::replace(&mut recorder.writer, Sink::Finished) else {
+            unreachable!("a new recorder writes inline");
+        };
+        recorder.writer = Sink::Thread(WriterThread::spawn(*writer));
+        Ok(recorder)
+    }
+}
+
+/// Bytes of encoded messages gathered before they go to the writer thread:
+/// about a coupled run's sample (some 150 kB), so that the hand-overs are
+/// rare and the memory in flight small.
+const BATCH_BYTES: usize = 128 * 1024;
+
+/// Batches in flight between the simulation and the writer thread; the
+/// simulation waits when the writer falls this far behind.
+const BATCHES_IN_FLIGHT: usize = 2;
+
+/// What the writer thread is asked to do, in order.
+enum Command {
+    /// Messages, each `channel id (u16), sequence (u32), log time (u64),
+    /// length (u32)` little-endian and then its bytes.
+    Messages(Vec<u8>),
+    Metadata(Metadata),
+    Schema {
+        name: String,
+        encoding: String,
+        data: Vec<u8>,
+        reply: std::sync::mpsc::Sender<Result<u16, McapError>>,
+    },
+    Channel {
+        schema_id: u16,
+        topic: String,
+        encoding: String,
+        reply: std::sync::mpsc::Sender<Result<u16, McapError>>,
+    },
+}
+
+/// What the writer thread hands back: the writer and its first error.
+type WriterOutcome<W> = (Writer<W>, Result<(), McapError>);
+
+/// The MCAP writer on a thread of its own (see [`RecorderBuilder::create_threaded`]).
+struct WriterThread<W: Write + Seek> {
+    commands: Option<std::sync::mpsc::SyncSender<Command>>,
+    thread: Option<std::thread::JoinHandle<WriterOutcome<W>>>,
+    batch: Vec<u8>,
+    /// Batches emptied by the thread, to be filled again.
+    spare: std::sync::mpsc::Receiver<Vec<u8>>,
+}
+
+const MESSAGE_HEADER_BYTES: usize = 2 + 4 + 8 + 4;
+
+impl<W: Write + Seek + Send + 'static> WriterThread<W> {
+    fn spawn(mut writer: Writer<W>) -> Self {
+        let (commands, inbox) = std::sync::mpsc::sync_channel::<Command>(BATCHES_IN_FLIGHT);
+        let (give_back, spare) = std::sync::mpsc::channel::<Vec<u8>>();
+        let thread = std::thread::spawn(move || {
+            // The first error ends the thread: the caller's next hand-over
+            // fails, and it takes the error from the thread's result, so that
+            // a run stops at a failed write as it does writing inline.
+            let mut outcome = Ok(());
+            for command in inbox {
+                match command {
+                    Command::Messages(batch) => {
+                        outcome = write_batch(&mut writer, &batch);
+                        let _ = give_back.send(batch);
+                    }
+                    Command::Metadata(m) => outcome = writer.write_metadata(&m),
+                    Command::Schema {
+                        name,
+                        encoding,
+                        data,
+                        reply,
+                    } => {
+                        let _ = reply.send(writer.add_schema(&name, &encoding, &data));
+                    }
+                    Command::Channel {
+                        schema_id,
+                        topic,
+                        encoding,
+                        reply,
+                    } => {
+                        let id = writer.add_channel(schema_id, &topic, &encoding, &BTreeMap::new());
+                        let _ = reply.send(id);
+                    }
+                }
+                if outcome.is_err() {
+                    break;
+                }
+            }
+            (writer, outcome)
+        });
+        Self {
+            commands: Some(commands),
+            thread: Some(thread),
+            batch: Vec::with_capacity(BATCH_BYTES + 64 * 1024),
+            spare,
+        }
+    }
+}
+
+impl<W: Write + Seek> WriterThread<W> {
+    /// Sends `command`; `false` if the thread has stopped (it returns its
+    /// error at [`Self::join`]).
+    fn send(&mut self, command: Command) -> bool {
+        self.commands
+            .as_ref()
+            .is_some_and(|c| c.send(command).is_ok())
+    }
+
+    fn flush_batch(&mut self) -> bool {
+        if self.batch.is_empty() {
+            return true;
+        }
+        let next = self
+            .spare
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(BATCH_BYTES + 64 * 1024));
+        let full = std::mem::replace(&mut self.batch, next);
+        self.batch.clear();
+        self.send(Command::Messages(full))
+    }
+
+    fn message(&mut self, header: &MessageHeader, data: &[u8]) -> Result<(), RecordError> {
+        let len = u32::try_from(data.len()).expect("a message under 4 GiB");
+        self.batch
+            .extend_from_slice(&header.channel_id.to_le_bytes());
+        self.batch.extend_from_slice(&header.sequence.to_le_bytes());
+        self.batch.extend_from_slice(&header.log_time.to_le_bytes());
+        self.batch.extend_from_slice(&len.to_le_bytes());
+        self.batch.extend_from_slice(data);
+        if self.batch.len() >= BATCH_BYTES && !self.flush_batch() {
+            return Err(self.stopped());
+        }
+        Ok(())
+    }
+
+    fn register(
+        &mut self,
+        command: impl FnOnce(std::sync::mpsc::Sender<Result<u16, McapError>>) -> Command,
+    ) -> Result<u16, RecordError> {
+        let (reply, answer) = std::sync::mpsc::channel();
+        if !self.flush_batch() || !self.send(command(reply)) {
+            return Err(self.stopped());
+        }
+        match answer.recv() {
+            Ok(id) => Ok(id?),
+            Err(_) => Err(self.stopped()),
+        }
+    }
+
+    /// The thread's own error once it has stopped.
+    fn stopped(&mut self) -> RecordError {
+        match self.join() {
+            Ok(_) => RecordError::Mcap(McapError::Io(std::io::Error::other(
+                "the recording's writer thread stopped",
+            ))),
+            Err(e) => e,
+        }
+    }
+
+    /// Sends what is left, stops the thread and takes the writer back.
+    fn join(&mut self) -> Result<Writer<W>, RecordError> {
+        self.flush_batch();
+        self.commands = None;
+        let thread = self.thread.take().ok_or_else(|| {
+            RecordError::Mcap(McapError::Io(std::io::Error::other(
+                "the recording's writer thread is gone",
+            )))
+        })?;
+        match thread.join() {
+            Ok((writer, Ok(()))) => Ok(writer),
+            Ok((_, Err(e))) => Err(e.into()),
+            Err(_) => Err(RecordError::Mcap(McapError::Io(std::io::Error::other(
+                "the recording's writer thread panicked",
+            )))),
+        }
+    }
+}
+
+fn write_batch<W: Write + Seek>(writer: &mut Writer<W>, batch: &[u8]) -> Result<(), McapError> {
+    let mut rest = batch;
+    while !rest.is_empty() {
+        let (head, tail) = rest.split_at(MESSAGE_HEADER_BYTES);
+        let log_time = u64::from_le_bytes(head[6..14].try_into().expect("8 bytes"));
+        let header = MessageHeader {
+            channel_id: u16::from_le_bytes(head[0..2].try_into().expect("2 bytes")),
+            sequence: u32::from_le_bytes(head[2..6].try_into().expect("4 bytes")),
+            log_time,
+            // The recorder logs each message at its publish time.
+            publish_time: log_time,
+        };
+        let len = u32::from_le_bytes(head[14..18].try_into().expect("4 bytes")) as usize;
+        let (data, tail) = tail.split_at(len);
+        writer.write_to_known_channel(&header, data)?;
+        rest = tail;
+    }
+    Ok(())
+}
+
+/// Where the recorder's records go: the MCAP writer itself, or its thread.
+enum Sink<W: Write + Seek> {
+    Inline(Box<Writer<W>>),
+    Thread(WriterThread<W>),
+    /// Only while switching, and after [`McapRecorder::finish`].
+    Finished,
+}
+
+impl<W: Write + Seek> Sink<W> {
+    fn add_schema(&mut self, name: &str, encoding: &str, data: &[u8]) -> Result<u16, RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(w.add_schema(name, encoding, data)?),
+            Sink::Thread(t) => t.register(|reply| Command::Schema {
+                name: name.to_owned(),
+                encoding: encoding.to_owned(),
+                data: data.to_vec(),
+                reply,
+            }),
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+
+    fn add_channel(
+        &mut self,
+        schema_id: u16,
+        topic: &str,
+        encoding: &str,
+    ) -> Result<u16, RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(w.add_channel(schema_id, topic, encoding, &BTreeMap::new())?),
+            Sink::Thread(t) => t.register(|reply| Command::Channel {
+                schema_id,
+                topic: topic.to_owned(),
+                encoding: encoding.to_owned(),
+                reply,
+            }),
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+
+    fn message(&mut self, header: &MessageHeader, data: &[u8]) -> Result<(), RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(w.write_to_known_channel(header, data)?),
+            Sink::Thread(t) => t.message(header, data),
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+
+    fn metadata(&mut self, m: Metadata) -> Result<(), RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(w.write_metadata(&m)?),
+            Sink::Thread(t) => {
+                if t.flush_batch() && t.send(Command::Metadata(m)) {
+                    Ok(())
+                } else {
+                    Err(t.stopped())
+                }
+            }
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+
+    /// The writer back on this thread, everything sent written.
+    fn into_writer(self) -> Result<Writer<W>, RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(*w),
+            Sink::Thread(mut t) => t.join(),
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+}
+
+impl<W: Write + Seek> Drop for WriterThread<W> {
+    fn drop(&mut self) {
+        // Let the thread write what it has and end; its writer, dropped
+        // there, finishes the file as the MCAP writer does on drop.
+        let _ = self.join();
     }
 }
 
@@ -280,7 +571,7 @@ impl RecorderBuilder {
 /// finished on drop (errors ignored), so an interrupted run still leaves a
 /// valid file.
 pub struct McapRecorder<W: Write + Seek> {
-    writer: Writer<W>,
+    writer: Sink<W>,
     channels: Vec<ChannelState>,
     schema_ids: BTreeMap<String, u16>,
     buffer: Vec<u8>,
@@ -352,7 +643,7 @@ impl<W: Write + Seek> McapRecorder<W> {
         };
         let id = self
             .writer
-            .add_channel(schema_id, topic, message_encoding, &BTreeMap::new())?;
+            .add_channel(schema_id, topic, message_encoding)?;
         self.channels.push(ChannelState {
             id,
             topic: topic.to_owned(),
@@ -418,7 +709,7 @@ impl<W: Write + Seek> McapRecorder<W> {
             log_time: log_time_ns,
             publish_time: log_time_ns,
         };
-        self.writer.write_to_known_channel(&header, &self.buffer)?;
+        self.writer.message(&header, &self.buffer)?;
         channel.last_log_time_ns = Some(log_time_ns);
         channel.messages += 1;
         Ok(())
@@ -430,11 +721,10 @@ impl<W: Write + Seek> McapRecorder<W> {
         name: &str,
         entries: BTreeMap<String, String>,
     ) -> Result<(), RecordError> {
-        self.writer.write_metadata(&Metadata {
+        self.writer.metadata(Metadata {
             name: name.to_owned(),
             metadata: entries,
-        })?;
-        Ok(())
+        })
     }
 
     /// Messages written so far on each topic, in registration order.
@@ -473,7 +763,8 @@ impl<W: Write + Seek> McapRecorder<W> {
             run.insert("reason".to_owned(), reason.to_owned());
         }
         self.write_metadata("run", run)?;
-        let summary = self.writer.finish()?;
+        let mut writer = std::mem::replace(&mut self.writer, Sink::Finished).into_writer()?;
+        let summary = writer.finish()?;
         let stats = summary.stats.unwrap_or_default();
         let result = RecordingSummary {
             message_count: stats.message_count,
@@ -486,7 +777,7 @@ impl<W: Write + Seek> McapRecorder<W> {
             time_range_ns: (stats.message_count > 0)
                 .then_some((stats.message_start_time, stats.message_end_time)),
         };
-        Ok((self.writer.into_inner(), result))
+        Ok((writer.into_inner(), result))
     }
 }
 

@@ -279,6 +279,79 @@ fn same_inputs_give_byte_identical_recordings() {
     assert!(a == b, "recordings differ");
 }
 
+/// The writer thread makes the writer's calls in the writer's order: the
+/// same bytes, finished in full or early, over many chunks and batches.
+#[test]
+fn the_writer_thread_writes_the_bytes_of_the_inline_writer() {
+    let spec = spec();
+    let threaded = |steps: u64, early: bool| {
+        let mut rec = builder().create_threaded(Cursor::new(Vec::new())).unwrap();
+        sample::record(&spec, &mut rec, steps).unwrap();
+        let (out, _) = if early {
+            rec.finish_early("interrupted").unwrap()
+        } else {
+            rec.finish().unwrap()
+        };
+        out.into_inner()
+    };
+    let inline = record_to_vec(&spec, 120);
+    assert!(threaded(120, false) == inline, "recordings differ");
+    let mut rec = builder().create(Cursor::new(Vec::new())).unwrap();
+    sample::record(&spec, &mut rec, 9).unwrap();
+    let early = rec.finish_early("interrupted").unwrap().0.into_inner();
+    assert!(threaded(9, true) == early, "early recordings differ");
+    check_recording(&early, &spec, 9, "stopped");
+}
+
+/// An output that fails after `limit` bytes, as a full disk does.
+struct FailingOutput {
+    inner: Cursor<Vec<u8>>,
+    limit: u64,
+}
+
+impl std::io::Write for FailingOutput {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        if self.inner.position() + buf.len() as u64 > self.limit {
+            return Err(std::io::Error::other("no space left"));
+        }
+        self.inner.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl std::io::Seek for FailingOutput {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.inner.seek(pos)
+    }
+}
+
+/// A failing output is an error from the recorder, on its thread or not,
+/// never a panic or a silent success.
+#[test]
+fn a_failing_output_is_reported_by_the_writer_thread_too() {
+    let spec = spec();
+    for threaded in [false, true] {
+        let output = FailingOutput {
+            inner: Cursor::new(Vec::new()),
+            limit: 200_000,
+        };
+        let mut rec = if threaded {
+            builder().create_threaded(output).unwrap()
+        } else {
+            builder().create(output).unwrap()
+        };
+        let recorded = sample::record(&spec, &mut rec, 120);
+        let finished = recorded.and_then(|()| rec.finish().map(|_| ()));
+        let err = finished.expect_err("the output failed");
+        assert!(
+            matches!(err, RecordError::Mcap(_)),
+            "threaded {threaded}: {err}"
+        );
+    }
+}
+
 #[test]
 fn a_run_stopped_early_leaves_a_valid_recording() {
     let spec = spec();
