@@ -92,6 +92,56 @@ pub fn temporary_path(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
+/// The file a temporary name of [`temporary_path`] stands for, with the id
+/// of the process that wrote it: `.run.mcap.tmp-4242` → (`run.mcap`, 4242).
+pub fn temporary_target(temporary: &Path) -> Option<(PathBuf, u32)> {
+    let name = temporary.file_name()?.to_str()?;
+    let (target, pid) = name.strip_prefix('.')?.rsplit_once(".tmp-")?;
+    let pid = pid.parse().ok()?;
+    (!target.is_empty()).then(|| (temporary.with_file_name(target), pid))
+}
+
+/// The temporary files of `path` left by processes that are no longer
+/// running: what a run killed by SIGKILL, the out-of-memory killer or a
+/// power loss leaves. Where the system cannot say whether a process runs
+/// (no `/proc`), every temporary file of `path` is listed.
+pub fn leftovers(path: &Path) -> Vec<PathBuf> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = fs::read_dir(folder) else {
+        return Vec::new();
+    };
+    let Some(name) = path.file_name() else {
+        return Vec::new();
+    };
+    let knows_processes = Path::new("/proc/self/stat").exists();
+    let mut found: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| path.with_file_name(e.file_name()))
+        .filter(|candidate| {
+            temporary_target(candidate).is_some_and(|(target, pid)| {
+                target.file_name() == Some(name)
+                    && pid != std::process::id()
+                    && !(knows_processes && runs(pid))
+            })
+        })
+        .collect();
+    found.sort();
+    found
+}
+
+/// Whether process `pid` runs (Linux's `/proc`): a zombie, dead but not
+/// yet reaped by its parent, does not.
+fn runs(pid: u32) -> bool {
+    fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|stat| {
+        // `PID (COMMAND) STATE ...`; the command may hold spaces and parentheses.
+        let state = stat.rsplit_once(')').map(|(_, rest)| rest.trim_start());
+        !state.is_some_and(|s| s.starts_with('Z') || s.starts_with('X'))
+    })
+}
+
 /// Writes `path` through `write`, via a temporary file renamed at the end.
 /// On any error the temporary file is removed and `path` is left untouched.
 pub fn write_atomic<F>(path: &Path, write: F) -> io::Result<()>
@@ -167,6 +217,39 @@ mod tests {
         persist(&temporary, &target).unwrap();
         assert_eq!(fs::read(&target).unwrap(), b"late");
         assert!(!temporary.exists());
+    }
+
+    #[test]
+    fn a_temporary_name_says_its_file_and_process() {
+        let target = Path::new("out/run.mcap");
+        let temporary = temporary_path(target);
+        assert_eq!(
+            temporary_target(&temporary),
+            Some((target.to_path_buf(), std::process::id()))
+        );
+        assert_eq!(temporary_target(Path::new("run.mcap")), None);
+        assert_eq!(temporary_target(Path::new(".run.mcap.tmp-x")), None);
+    }
+
+    #[test]
+    fn leftovers_are_the_temporaries_of_processes_gone() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("run.mcap");
+        // A process id above Linux's largest (2^22) runs nowhere.
+        let gone = dir.path().join(".run.mcap.tmp-4194999");
+        for name in [
+            ".run.mcap.tmp-4194999",
+            ".other.mcap.tmp-4194999",
+            "run.mcap",
+        ] {
+            fs::write(dir.path().join(name), b"").unwrap();
+        }
+        // This process's own temporary file is not a leftover.
+        fs::write(temporary_path(&target), b"").unwrap();
+        assert_eq!(leftovers(&target), [gone]);
+        if Path::new("/proc/self/stat").exists() {
+            assert!(runs(std::process::id()) && !runs(4_194_999));
+        }
     }
 
     #[test]

@@ -12,6 +12,7 @@ pub mod irregularities;
 pub mod kpi;
 pub mod modes;
 pub mod receptance;
+pub mod recover;
 pub mod run;
 pub mod schema;
 pub mod sweep;
@@ -58,6 +59,8 @@ pub enum Command {
     Inspect(inspect::Args),
     /// The rails' irregularities of a scenario as CSV, and their PSD against the target spectrum.
     Irregularities(irregularities::Args),
+    /// A valid recording (summary, indexes, run.status = killed) from what a killed run wrote, up to its first damaged chunk.
+    Recover(recover::Args),
     /// Compare two recordings field by field, aligned by the vehicle's position.
     Compare(compare::Args),
     /// The quantities a passage is judged by (Y/Q, ΔQ/Q0, track shift force, Tγ, RCF, track maxima), from a recording.
@@ -88,6 +91,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Validate(a) => validate::run(a),
         Command::Schema(a) => schema::run(a),
         Command::Inspect(a) => inspect::run(a),
+        Command::Recover(a) => recover::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Irregularities(a) => irregularities::run(a),
         Command::Kpi(a) => kpi::run(a),

@@ -154,6 +154,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .into_iter()
             .chain(args.json.as_deref()),
     )?;
+    for leftover in trackdyn::output::leftovers(&args.output) {
+        eprintln!(
+            "note: {} is the recording of an earlier run to {} that was killed before it \
+             finished; `trackdyn recover {}` makes a valid recording of it ({})",
+            leftover.display(),
+            args.output.display(),
+            leftover.display(),
+            super::recover::default_output(&leftover).display()
+        );
+    }
     let setup_start = Instant::now();
     // The static equilibrium and the time step's check come before the
     // recording exists: a refused scenario leaves no file.

@@ -37,6 +37,7 @@ pub mod compare;
 mod file;
 pub mod read;
 mod recorder;
+pub mod recover;
 
 pub use file::RecordingFile;
 pub use recorder::{

@@ -5,15 +5,14 @@
 //! schemas, channels, chunk, metadata and attachment indexes) and the few
 //! metadata records, so it takes the same time on a 10 GB file as on a 10 kB
 //! one; the summary's CRC is checked. A file without a usable summary (a
-//! truncated file, a corrupt summary) is scanned from the start instead,
-//! chunk CRCs checked, up to the first damage: what lies before it is
+//! truncated file, a corrupt summary) is scanned from the start instead, a
+//! chunk at a time, up to the first damaged chunk: what lies before it is
 //! reported, with a [`Damage`] saying where reading stopped and why.
 //!
 //! [`scan`] streams every message of a file the same way, for readers that
 //! need the data (compare). Nothing here panics on bad input: every length
 //! and offset read from the file is checked before it is used.
 
-use std::borrow::Cow;
 use std::collections::{BTreeMap, HashMap};
 use std::io::{self, Read, Seek, SeekFrom};
 
@@ -104,7 +103,7 @@ pub struct RecordingInfo {
     pub message_count: u64,
     /// Log times of the first and last message [ns].
     pub time_range_ns: Option<(u64, u64)>,
-    /// Chunks (0 when the file was scanned: the scan does not count them).
+    /// Chunks: from the summary, or those a scan read whole.
     pub chunk_count: u64,
     /// Metadata records, in file order: name and entries.
     pub metadata: Vec<(String, BTreeMap<String, String>)>,
@@ -154,8 +153,8 @@ pub fn inspect<R: Read + Seek>(mut r: R) -> Result<RecordingInfo, ReadError> {
         Ok(info) => return Ok(info),
         Err(problem) => problem,
     };
-    let bytes = read_at(&mut r, 0, size)?;
-    let mut info = scan_info(&bytes)?;
+    r.seek(SeekFrom::Start(0))?;
+    let mut info = scan_info(io::BufReader::with_capacity(1 << 20, r), size)?;
     info.summary_problem = Some(problem);
     Ok(info)
 }
@@ -312,132 +311,294 @@ pub struct ScanReport {
     pub attachments: Vec<AttachmentInfo>,
     /// Messages.
     pub message_count: u64,
+    /// Chunks read whole.
+    pub chunk_count: u64,
     /// Where the scan stopped on damage.
     pub damage: Option<Damage>,
 }
 
 /// Streams every message of the file in `bytes` to `on_message(channel,
 /// log_time_ns, data)`, from the start up to the data end record or the
-/// first damage (chunk CRCs are checked). Fails when the file is not MCAP
-/// at all or is damaged before its first channel or metadata record.
+/// first damage. A chunk counts whole or not at all (see [`walk`]). Fails
+/// when the file is not MCAP at all or is damaged before its first channel
+/// or metadata record.
 pub fn scan(
     bytes: &[u8],
-    mut on_message: impl FnMut(&ScannedChannel, u64, &[u8]),
+    on_message: impl FnMut(&ScannedChannel, u64, &[u8]),
 ) -> Result<ScanReport, ReadError> {
     if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
         return Err(ReadError::NotMcap(
             "does not start with the MCAP magic bytes".to_owned(),
         ));
     }
-    // Driving the reader ourselves to bound what a corrupt length can make
-    // it allocate: a chunk's uncompressed size comes from its header.
-    let limit = record_length_limit(bytes.len());
-    let mut reader = mcap::sans_io::LinearReader::new_with_options(
-        mcap::sans_io::LinearReaderOptions::default()
-            .with_skip_end_magic(true)
-            .with_validate_chunk_crcs(true)
-            .with_prevalidate_chunk_crcs(true)
-            .with_record_length_limit(limit),
-    );
-    let mut rest = bytes;
+    scan_from(bytes, bytes.len() as u64, on_message)
+}
+
+/// [`scan`] of a stream that starts with the MCAP magic.
+fn scan_from(
+    input: impl Read,
+    file_size_bytes: u64,
+    mut on_message: impl FnMut(&ScannedChannel, u64, &[u8]),
+) -> Result<ScanReport, ReadError> {
     let mut report = ScanReport::default();
-    let mut schemas: HashMap<u16, (String, String, Vec<u8>)> = HashMap::new();
-    let mut ended = false;
     let mut last_ns = None;
-    while let Some(event) = reader.next_event() {
-        let record = match event {
-            Ok(mcap::sans_io::LinearReadEvent::ReadRequest(need)) => {
-                let len = need.min(rest.len());
-                reader.insert(len).copy_from_slice(&rest[..len]);
-                reader.notify_read(len);
-                rest = &rest[len..];
-                continue;
+    let end = walk(input, file_size_bytes, |defined, record| match record {
+        Record::Header(h) => report.library = h.library,
+        Record::Message { header, data } => {
+            // `walk` hands on no message whose channel is undefined.
+            if let Some(channel) = defined.channels.get(&header.channel_id) {
+                on_message(channel, header.log_time, &data);
             }
-            Ok(mcap::sans_io::LinearReadEvent::Record { data, opcode }) => {
-                mcap::read::parse_record(opcode, data)
-            }
-            Err(e) => Err(e),
-        };
-        let record = match record {
-            Ok(r) => r,
-            Err(e) => {
-                report.damage = Some(Damage {
-                    reason: e.to_string(),
-                    messages_read: report.message_count,
-                    read_until_ns: last_ns,
-                    file_size_bytes: bytes.len() as u64,
-                });
-                break;
-            }
-        };
-        match record {
-            Record::Header(h) => report.library = h.library,
-            Record::Schema { header, data } => {
-                schemas.insert(header.id, (header.name, header.encoding, into_vec(data)));
-            }
-            Record::Channel(c) => {
-                let (schema_name, schema_encoding, schema_data) =
-                    schemas.get(&c.schema_id).cloned().unwrap_or_default();
-                report.channels.insert(
-                    c.id,
-                    ScannedChannel {
-                        id: c.id,
-                        topic: c.topic,
-                        message_encoding: c.message_encoding,
-                        schema_name,
-                        schema_encoding,
-                        schema_data,
-                    },
-                );
-            }
-            Record::Message { header, data } => {
-                match report.channels.get(&header.channel_id) {
-                    Some(channel) => on_message(channel, header.log_time, &data),
-                    None => {
-                        report.damage = Some(Damage {
-                            reason: format!(
-                                "a message on channel {} that was never defined",
-                                header.channel_id
-                            ),
-                            messages_read: report.message_count,
-                            read_until_ns: last_ns,
-                            file_size_bytes: bytes.len() as u64,
-                        });
-                        break;
-                    }
-                }
-                report.message_count += 1;
-                last_ns = Some(header.log_time);
-            }
-            Record::MessageIndex(_) => {}
-            Record::Metadata(m) => report.metadata.push((m.name, m.metadata)),
-            Record::Attachment { header, data, .. } => report.attachments.push(AttachmentInfo {
-                name: header.name,
-                media_type: header.media_type,
-                size_bytes: data.len() as u64,
-                log_time_ns: header.log_time,
-            }),
-            Record::DataEnd(_) => {
-                ended = true;
-                break;
-            }
-            _ => {}
+            report.message_count += 1;
+            last_ns = Some(header.log_time);
         }
-    }
-    if !ended && report.damage.is_none() {
-        report.damage = Some(Damage {
-            reason: "the file ends before its data end record (truncated)".to_owned(),
-            messages_read: report.message_count,
-            read_until_ns: last_ns,
-            file_size_bytes: bytes.len() as u64,
-        });
-    }
+        Record::Metadata(m) => report.metadata.push((m.name, m.metadata)),
+        Record::Attachment { header, data, .. } => report.attachments.push(AttachmentInfo {
+            name: header.name,
+            media_type: header.media_type,
+            size_bytes: data.len() as u64,
+            log_time_ns: header.log_time,
+        }),
+        _ => {}
+    })?;
+    report.channels = end.defined.channels;
+    report.chunk_count = end.chunks;
+    report.damage = end.damage.map(|reason| Damage {
+        reason,
+        messages_read: report.message_count,
+        read_until_ns: last_ns,
+        file_size_bytes,
+    });
     if let Some(d) = &report.damage {
         if report.channels.is_empty() && report.metadata.is_empty() {
             return Err(ReadError::Unreadable(d.reason.clone()));
         }
     }
     Ok(report)
+}
+
+/// The schemas and channels a [`walk`] has met so far.
+#[derive(Debug, Default)]
+pub(crate) struct Defined {
+    /// Schema id → name, encoding, data.
+    schemas: HashMap<u16, (String, String, Vec<u8>)>,
+    /// The channel records as read, to compare a repetition with.
+    records: HashMap<u16, mcap::records::Channel>,
+    /// Channels by id, with their schemas.
+    pub(crate) channels: BTreeMap<u16, ScannedChannel>,
+}
+
+impl Defined {
+    /// Takes in the schemas and channels among `records`, in order, and
+    /// checks that each message's channel and each channel's schema is
+    /// defined before it and that a definition repeated is the same.
+    fn admit(&mut self, records: &[Record<'_>]) -> Result<(), String> {
+        for record in records {
+            match record {
+                Record::Schema { header, data } => {
+                    let schema = (header.name.clone(), header.encoding.clone(), data.to_vec());
+                    match self.schemas.get(&header.id) {
+                        Some(known) if *known != schema => {
+                            return Err(format!("schema {} defined twice, differently", header.id))
+                        }
+                        Some(_) => {}
+                        None => {
+                            self.schemas.insert(header.id, schema);
+                        }
+                    }
+                }
+                Record::Channel(c) => {
+                    if let Some(known) = self.records.get(&c.id) {
+                        if known != c {
+                            return Err(format!("channel {} defined twice, differently", c.id));
+                        }
+                        continue;
+                    }
+                    let (schema_name, schema_encoding, schema_data) = match c.schema_id {
+                        0 => Default::default(),
+                        id => self.schemas.get(&id).cloned().ok_or_else(|| {
+                            format!(
+                                "channel {} ({}) has schema {id}, never defined",
+                                c.id, c.topic
+                            )
+                        })?,
+                    };
+                    self.records.insert(c.id, c.clone());
+                    self.channels.insert(
+                        c.id,
+                        ScannedChannel {
+                            id: c.id,
+                            topic: c.topic.clone(),
+                            message_encoding: c.message_encoding.clone(),
+                            schema_name,
+                            schema_encoding,
+                            schema_data,
+                        },
+                    );
+                }
+                Record::Message { header, .. }
+                    if !self.channels.contains_key(&header.channel_id) =>
+                {
+                    return Err(format!(
+                        "a message on channel {} that was never defined",
+                        header.channel_id
+                    ));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// Schema `id`: name, encoding and data.
+    pub(crate) fn schema(&self, id: u16) -> Option<&(String, String, Vec<u8>)> {
+        self.schemas.get(&id)
+    }
+}
+
+/// How a [`walk`] through a file's data section ended.
+#[derive(Debug)]
+pub(crate) struct WalkEnd {
+    /// The schemas and channels met.
+    pub(crate) defined: Defined,
+    /// Chunks read whole.
+    pub(crate) chunks: u64,
+    /// Why the walk stopped before the data end record, if it did.
+    pub(crate) damage: Option<String>,
+}
+
+/// Walks the data section of the MCAP file `input` (`file_size_bytes`
+/// long, from its magic) up to the data end record or the first damage,
+/// handing each record to `on_record` with what is defined so far. A chunk
+/// is read whole before any of its records is handed on, one by one: it
+/// decompresses, its CRC holds, every record in it parses and passes
+/// [`Defined::admit`]; a chunk that fails ends the walk with nothing of it
+/// handed on. Lengths read from the file are bounded by
+/// [`record_length_limit`]. Fails only on an I/O error of `input`.
+pub(crate) fn walk(
+    mut input: impl Read,
+    file_size_bytes: u64,
+    mut on_record: impl FnMut(&Defined, Record<'_>),
+) -> io::Result<WalkEnd> {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    let limit = record_length_limit(usize::try_from(file_size_bytes).unwrap_or(usize::MAX));
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_skip_end_magic(true)
+            .with_emit_chunks(true)
+            .with_record_length_limit(limit),
+    );
+    let mut end = WalkEnd {
+        defined: Defined::default(),
+        chunks: 0,
+        damage: None,
+    };
+    let mut ended = false;
+    while let Some(event) = reader.next_event() {
+        let (opcode, data) = match event {
+            Ok(LinearReadEvent::ReadRequest(need)) => {
+                let read = read_some(&mut input, reader.insert(need))?;
+                reader.notify_read(read);
+                continue;
+            }
+            Ok(LinearReadEvent::Record { opcode, data }) => (opcode, data),
+            // The mcap writer fills in a chunk's length once the chunk is
+            // complete: a file that ends in a chunk being written.
+            Err(mcap::McapError::RecordTooLarge {
+                opcode: mcap::records::op::CHUNK,
+                len: u64::MAX,
+            }) => {
+                end.damage = Some(format!(
+                    "chunk {} was still being written when the file ended",
+                    end.chunks + 1
+                ));
+                break;
+            }
+            Err(e) => {
+                end.damage = Some(e.to_string());
+                break;
+            }
+        };
+        if opcode == mcap::records::op::CHUNK {
+            let records = match chunk_records(data, limit) {
+                Ok(records) => records,
+                Err(e) => {
+                    end.damage = Some(format!("chunk {}: {e}", end.chunks + 1));
+                    break;
+                }
+            };
+            if let Err(e) = end.defined.admit(&records) {
+                end.damage = Some(format!("chunk {}: {e}", end.chunks + 1));
+                break;
+            }
+            end.chunks += 1;
+            for record in records {
+                on_record(&end.defined, record);
+            }
+            continue;
+        }
+        let record = match mcap::read::parse_record(opcode, data) {
+            Ok(record) => record,
+            Err(e) => {
+                end.damage = Some(e.to_string());
+                break;
+            }
+        };
+        if matches!(record, Record::DataEnd(_)) {
+            ended = true;
+            break;
+        }
+        if let Err(e) = end.defined.admit(std::slice::from_ref(&record)) {
+            end.damage = Some(e);
+            break;
+        }
+        on_record(&end.defined, record);
+    }
+    if !ended && end.damage.is_none() {
+        end.damage = Some("the file ends before its data end record (truncated)".to_owned());
+    }
+    Ok(end)
+}
+
+/// The records of the chunk whose record body is `body`: decompressed, its
+/// CRC checked before any record is parsed, every length bounded by `limit`.
+fn chunk_records(body: &[u8], limit: usize) -> mcap::McapResult<Vec<Record<'static>>> {
+    use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default()
+            .with_skip_start_magic(true)
+            .with_skip_end_magic(true)
+            .with_prevalidate_chunk_crcs(true)
+            .with_record_length_limit(limit),
+    );
+    let length = (body.len() as u64).to_le_bytes();
+    let mut input = [mcap::records::op::CHUNK]
+        .as_slice()
+        .chain(length.as_slice())
+        .chain(body);
+    let mut records = Vec::new();
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                let read = read_some(&mut input, reader.insert(need))?;
+                reader.notify_read(read);
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                records.push(mcap::read::parse_record(opcode, data)?.into_owned());
+            }
+        }
+    }
+    Ok(records)
+}
+
+/// One `read` into `buf`, retried when interrupted; 0 at the end.
+fn read_some(input: &mut impl Read, buf: &mut [u8]) -> io::Result<usize> {
+    loop {
+        match input.read(buf) {
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            other => return other,
+        }
+    }
 }
 
 /// The largest record (or uncompressed chunk) a scan accepts in a file of
@@ -447,20 +608,16 @@ pub fn record_length_limit(file_len: usize) -> usize {
     file_len.saturating_mul(100).clamp(64 << 20, 4 << 30)
 }
 
-fn into_vec(data: Cow<'_, [u8]>) -> Vec<u8> {
-    data.into_owned()
-}
-
 /// [`inspect`]'s fallback: a scan counting messages per channel.
-fn scan_info(bytes: &[u8]) -> Result<RecordingInfo, ReadError> {
+fn scan_info(input: impl Read, file_size_bytes: u64) -> Result<RecordingInfo, ReadError> {
     let mut counts: BTreeMap<u16, u64> = BTreeMap::new();
     let mut range: Option<(u64, u64)> = None;
-    let report = scan(bytes, |c, t, _| {
+    let report = scan_from(input, file_size_bytes, |c, t, _| {
         *counts.entry(c.id).or_default() += 1;
         range = Some(range.map_or((t, t), |(a, b)| (a.min(t), b.max(t))));
     })?;
     Ok(RecordingInfo {
-        file_size_bytes: bytes.len() as u64,
+        file_size_bytes,
         library: report.library,
         topics: report
             .channels
@@ -476,7 +633,7 @@ fn scan_info(bytes: &[u8]) -> Result<RecordingInfo, ReadError> {
             .collect(),
         message_count: report.message_count,
         time_range_ns: range,
-        chunk_count: 0,
+        chunk_count: report.chunk_count,
         metadata: report.metadata,
         attachments: report.attachments,
         from_summary: false,

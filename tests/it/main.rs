@@ -28,6 +28,7 @@ mod paper_turnout;
 mod real_track;
 mod recording;
 mod recording_damage;
+mod recover;
 mod replay_scene;
 mod routes;
 mod run_limits;

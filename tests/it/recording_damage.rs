@@ -77,6 +77,7 @@ fn the_intact_recording_reads_from_its_summary_without_damage() {
     let mut scanned = read::inspect(Cursor::new(&bytes[..bytes.len() - 1])).unwrap();
     assert!(!scanned.from_summary && scanned.damage.is_none());
     assert_eq!(scanned.message_count, info.message_count);
+    assert_eq!(scanned.chunk_count, info.chunk_count);
     assert_eq!(scanned.metadata, info.metadata);
     scanned.topics.iter_mut().for_each(|_| {});
     let counts = |i: &read::RecordingInfo| {

@@ -3,7 +3,7 @@
 //! a deterministic pseudo-random generator, and the check of a refused input.
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
+use std::process::{Command, Output};
 
 use trackdyn::scenario::{self, LoadedScenario};
 
@@ -11,6 +11,16 @@ use trackdyn::scenario::{self, LoadedScenario};
 pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// The `trackdyn` binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_trackdyn");
+
+/// Runs the `trackdyn` binary with `args`, from the repository's root (so
+/// that `scenarios/...` names a shipped file), and waits for it.
+pub fn trackdyn(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(ROOT)
+        .output()
+        .unwrap()
+}
 
 /// `scenarios/NAME`.
 pub fn scenario_path(name: &str) -> PathBuf {
