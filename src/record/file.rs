@@ -36,7 +36,13 @@ impl RecordingFile {
         let path = path.as_ref().to_path_buf();
         crate::output::check_target(&path).map_err(|e| file_error(&path, e))?;
         let temporary = temporary_path(&path);
-        let file = File::create(&temporary).map_err(|e| file_error(&temporary, e))?;
+        // Never truncated: a file under this name is a killed run's
+        // leftover whose process id this one reuses, for `trackdyn recover`.
+        let file = fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&temporary)
+            .map_err(|e| file_error(&temporary, e))?;
         let recorder = builder.create(BufWriter::with_capacity(1 << 20, file))?;
         Ok(Self {
             recorder: Some(recorder),
