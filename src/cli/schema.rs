@@ -11,7 +11,7 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<()> {
     if args.turnout {
-        print!("{}", trackdyn::track::turnout::json_schema_text());
+        print!("{}", trackdyn::scenario::turnout::json_schema_text());
     } else {
         print!("{}", trackdyn::scenario::json_schema_text());
     }

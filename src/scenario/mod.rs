@@ -8,6 +8,7 @@
 //! `schemas/scenario.schema.json` is that schema, kept equal by a test.
 
 pub mod real_track;
+pub mod turnout;
 pub mod vehicle;
 
 use std::path::{Path, PathBuf};
@@ -44,8 +45,8 @@ pub struct Scenario {
     /// sections along it and, for the `discrete_turnout` track, the sleepers
     /// and beam sections of the whole model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schemars(with = "Option<FileOr<crate::track::turnout::TurnoutSpec>>")]
-    pub turnout: Option<crate::track::turnout::TurnoutSpec>,
+    #[schemars(with = "Option<FileOr<turnout::TurnoutSpec>>")]
+    pub turnout: Option<turnout::TurnoutSpec>,
     /// The route's alignment from `s = 0`, segment after segment. Needed by
     /// `trackdyn run` (not with a turnout, which gives it).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -1,7 +1,13 @@
 //! The turnout file: its fields with their ranges, and the checks across
 //! fields ([`TurnoutSpec::check`]).
 
-use super::*;
+use std::path::Path;
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+use super::{parse_inclination, NonNegative, Positive, Sleeper, SpringDamper};
+use crate::InputError;
 
 /// A turnout file: the parametric description of a turnout and the straight
 /// approach before it.
@@ -171,9 +177,9 @@ pub struct SectionRail {
 #[serde(deny_unknown_fields)]
 pub struct Railpad {
     /// Vertical spring–damper.
-    pub vertical: SpringDamperSpec,
+    pub vertical: SpringDamper,
     /// Lateral spring–damper (rail to sleeper).
-    pub lateral: SpringDamperSpec,
+    pub lateral: SpringDamper,
 }
 
 /// Ballast under a sleeper: three vertical spring–dampers (left and right a
@@ -188,7 +194,7 @@ pub struct BallastSpec {
     /// Distance of the outer springs from the sleeper ends [m].
     pub end_spring_inset_m: NonNegative,
     /// Lateral spring–damper from a plain sleeper to the ground.
-    pub lateral: SpringDamperSpec,
+    pub lateral: SpringDamper,
     /// Whether a bearer's ballast is stiffer in proportion to its length
     /// (false: every sleeper has the plain sleeper's ballast).
     pub scale_with_sleeper_length: bool,

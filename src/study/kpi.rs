@@ -382,8 +382,10 @@ pub fn panel_starts(bytes: &[u8]) -> Vec<(String, f64)> {
         .and_then(|(_, m)| m.get("json"))
         .and_then(|json| serde_json::from_str::<serde_json::Value>(json).ok())
         .and_then(|v| {
-            serde_json::from_value::<crate::track::turnout::TurnoutSpec>(v.get("turnout")?.clone())
-                .ok()
+            serde_json::from_value::<crate::scenario::turnout::TurnoutSpec>(
+                v.get("turnout")?.clone(),
+            )
+            .ok()
         });
     let Some(model) = spec.and_then(|s| crate::track::turnout::TurnoutModel::from_spec(&s).ok())
     else {

@@ -11,8 +11,9 @@ use crate::paper_turnout::{max, mean, passage, within, Passage};
 use crate::util::{copy_with, ROOT};
 use prost::Message;
 use trackdyn::contact::geometry::RailPieceKind;
+use trackdyn::scenario::turnout::{self, Direction, Route};
 use trackdyn::scenario::{CurveDirection, Positive};
-use trackdyn::track::turnout::{self, Direction, Panel, Route, TurnoutModel};
+use trackdyn::track::turnout::{Panel, TurnoutModel};
 
 /// The paper's design (Lau & Hoff, Section 3.3): R 760 m, gauge 1435 mm;
 /// rail seats 0.7535 m from the centreline (the turnout file's notes).
@@ -112,7 +113,7 @@ fn the_through_route_is_straight_and_crosses_where_the_plan_puts_the_tcp() {
 fn the_through_routes_rails_lie_on_the_same_bearers_as_they_lie() {
     let m = model("60E1-760-1-15_through.json");
     let d = model("60E1-760-1-15.json");
-    let bearers = |m: &TurnoutModel| -> Vec<turnout::TurnoutSleeper> {
+    let bearers = |m: &TurnoutModel| -> Vec<trackdyn::track::turnout::TurnoutSleeper> {
         m.sleepers
             .iter()
             .filter(|s| s.turnout_number > 0 && s.panel != Panel::Exit)

@@ -681,7 +681,7 @@ fn the_schema_file_is_the_codes_and_the_turnout_file_conforms() {
     let stored = std::fs::read_to_string(root.join("schemas/turnout.schema.json")).unwrap();
     assert_eq!(
         stored,
-        trackdyn::track::turnout::json_schema_text(),
+        trackdyn::scenario::turnout::json_schema_text(),
         "schemas/turnout.schema.json is stale"
     );
     let schema: serde_json::Value = serde_json::from_str(&stored).unwrap();

@@ -1,5 +1,5 @@
 //! A turnout run in one of its routes and directions: the parametric
-//! description (`scenarios/turnouts/*.json`, [`TurnoutSpec`]) and the model
+//! description (`scenarios/turnouts/*.json`, [`crate::scenario::turnout::TurnoutSpec`]) and the model
 //! built from it ([`TurnoutModel`]): the route's alignment, the sleepers
 //! with their turnout numbers and panels, the beam sections' bending
 //! stiffness, and the rail cross sections along `s`.
@@ -72,9 +72,6 @@
 
 use std::path::Path;
 
-use schemars::JsonSchema;
-use serde::{Deserialize, Serialize};
-
 use crate::contact::along_track::{CrossSection, RailId, RailsAlongTrack};
 use crate::contact::geometry::{
     ContactGeometry, RailDisplacement, RailPieceKind, RailSide, Side, TableGrid,
@@ -82,9 +79,10 @@ use crate::contact::geometry::{
 };
 use crate::contact::profile::{rail_60e1, s1002, Profile};
 use crate::contact::turnout::CrossSections;
+use crate::scenario::turnout::*;
 use crate::scenario::{
-    parse_inclination, AlignmentSegment, CurveDirection, NonNegative, Positive, SegmentKind,
-    Sleeper, SpringDamper as SpringDamperSpec,
+    parse_inclination, AlignmentSegment, CurveDirection, Positive, SegmentKind,
+    SpringDamper as SpringDamperSpec,
 };
 use crate::track::discrete::{BallastSpring, DiscreteTrack, SpringDamper, Support, TrackError};
 pub use crate::track::lateral::LateralSupport;
@@ -92,13 +90,11 @@ use crate::InputError;
 
 mod bearers;
 mod plan;
-mod spec;
 mod stations;
 mod turned;
 
 use bearers::{build_sections, build_sleepers, section_masses};
 use plan::{Plan, RouteLines};
-pub use spec::*;
 use stations::build_stations;
 
 // ---------------------------------------------------------------------------
