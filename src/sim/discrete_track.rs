@@ -119,6 +119,13 @@ impl DiscreteTrackModel {
         }
     }
 
+    /// The linear track's restoring force `K u + C u̇` at `x`, `v` (track
+    /// numbering) into `out`: one pass over both matrices, the floor of a
+    /// time step's cost (`cargo bench --bench step`).
+    pub fn restoring_force(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
+        self.restoring.mul_add(x, v, out);
+    }
+
     /// First DOF of the lateral track (meaningful when it exists).
     pub fn lateral_offset(&self) -> usize {
         self.track.dof_count()
@@ -183,7 +190,7 @@ impl TrackModel for DiscreteTrackModel {
 
     fn forces(&mut self, x: &[f64], v: &[f64], loads: &[RailLoad], force: &mut [f64]) {
         // The linear track: F = g − K u − C u̇.
-        self.restoring.mul_add(x, v, force);
+        self.restoring_force(x, v, force);
         for (f, g) in force.iter_mut().zip(&self.track_gravity_n) {
             *f = g - *f;
         }
