@@ -435,6 +435,10 @@ pub struct DiscreteTurnoutSpec {
     /// Bilinear ballast (stiffer beyond a deflection) under every sleeper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ballast_bilinear: Option<real_track::BilinearBallastSpec>,
+    /// A travelling window: only the sleepers around the vehicle are DOFs
+    /// (absent: every sleeper of the track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<real_track::TrackWindowSpec>,
 }
 
 /// Reads the variant named by `model` with the field paths inside it kept
@@ -570,6 +574,15 @@ impl Track {
         }
     }
 
+    /// The travelling window of a discrete track, if any.
+    pub fn window(&self) -> Option<&real_track::TrackWindowSpec> {
+        match self {
+            Self::Discrete(t) => t.window.as_ref(),
+            Self::DiscreteTurnout(t) => t.window.as_ref(),
+            Self::MovingMass(_) => None,
+        }
+    }
+
     /// The sleeper overrides (none on the moving-mass track).
     pub fn sleeper_overrides(&self) -> &[real_track::SleeperOverrideSpec] {
         match self {
@@ -654,6 +667,10 @@ pub struct DiscreteTrackSpec {
     /// Bilinear ballast (stiffer beyond a deflection) under every sleeper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ballast_bilinear: Option<real_track::BilinearBallastSpec>,
+    /// A travelling window: only the sleepers around the vehicle are DOFs
+    /// (absent: every sleeper of the track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<real_track::TrackWindowSpec>,
 }
 
 /// Lateral flexibility of the discrete track.

@@ -372,3 +372,19 @@ pub fn check_support(
     }
     Ok(())
 }
+
+/// The travelling track window (`track.window`): only the sleepers within
+/// it, centred on the carbody, are the model's DOFs; it moves on by whole
+/// sleepers as the vehicle runs (see [`crate::sim::window`]). Give
+/// `sleepers` or `length_m`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TrackWindowSpec {
+    /// Number of sleepers in the window.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sleepers: Option<CountAtLeast<2>>,
+    /// Length of the window from its first to its last sleeper; the window
+    /// holds the sleepers of that length at the line's mean spacing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<Positive>,
+}

@@ -17,7 +17,7 @@ use crate::track::moving_mass::MovingMassParams;
 use crate::vehicle::Vehicle;
 use crate::InputError;
 
-use super::discrete_track::{DiscreteTrackModel, SleeperLabel};
+use super::discrete_track::SleeperLabel;
 use super::moving_mass::MovingMassModel;
 use super::vehicle_on_track::VehicleOnTrack;
 use crate::contact::wheel_rail::WheelRailModel;
@@ -289,8 +289,7 @@ fn build_on_ideal_track(loaded: &LoadedScenario) -> Result<RunSetup, InputError>
                 .map_err(|(path, m)| InputError::new(format!("{file}: {path} {m}")))?;
             let numbers: Vec<usize> = t.sleepers.iter().map(|s| s.turnout_number).collect();
             let recorded_sleepers = recorded_sleepers(&file, &run, numbers.len(), Some(&numbers))?;
-            let mut track = DiscreteTrackModel::new(track, lateral);
-            track.layout = t
+            let labels = t
                 .sleepers
                 .iter()
                 .map(|s| SleeperLabel {
@@ -298,7 +297,16 @@ fn build_on_ideal_track(loaded: &LoadedScenario) -> Result<RunSetup, InputError>
                     panel: s.panel.as_str().to_owned(),
                 })
                 .collect();
-            let system = VehicleOnTrack::new(vehicle, route, Box::new(track), model, speed, start);
+            let track = super::window::track_model(
+                &file,
+                spec.window.as_ref(),
+                &run,
+                reach,
+                track,
+                lateral,
+                labels,
+            )?;
+            let system = VehicleOnTrack::new(vehicle, route, track, model, speed, start);
             return Ok(RunSetup {
                 system,
                 run,
@@ -329,8 +337,18 @@ fn build_on_ideal_track(loaded: &LoadedScenario) -> Result<RunSetup, InputError>
                 _ => None,
             };
             let recorded_sleepers = recorded_sleepers(&file, &run, track.sleeper_count(), None)?;
-            let track = DiscreteTrackModel::new(track, lateral);
-            let system = VehicleOnTrack::new(vehicle, route, Box::new(track), model, speed, start);
+            let g = &vehicle_params.geometry;
+            let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+            let track = super::window::track_model(
+                &file,
+                spec.window.as_ref(),
+                &run,
+                reach,
+                track,
+                lateral,
+                Vec::new(),
+            )?;
+            let system = VehicleOnTrack::new(vehicle, route, track, model, speed, start);
             return Ok(RunSetup {
                 system,
                 run,

@@ -138,6 +138,57 @@ impl DiscreteTrackModel {
     }
 }
 
+/// What the recorder describes once of the sleepers of `track` labelled by
+/// `labels` (by sleeper; empty on plain track), with lateral motion or not.
+pub fn sleeper_layout(
+    track: &DiscreteTrack,
+    labels: &[SleeperLabel],
+    lateral: bool,
+) -> SleeperLayout {
+    let sleepers = track
+        .supports()
+        .iter()
+        .enumerate()
+        .map(|(i, sup)| {
+            let info = labels.get(i);
+            SleeperInfo {
+                s_m: sup.s_m,
+                turnout_number: info.map_or(0, |l| l.turnout_number),
+                panel: info.map_or(String::new(), |l| l.panel.clone()),
+                mass_kg: sup.sleeper_mass_kg,
+                length_m: sup.sleeper_length_m,
+                rail_seat_y_m: sup.rail_seat_y_m,
+                support: track.support_changes()[i],
+                ballast_bilinear: track.ballast_law(i).bilinear,
+            }
+        })
+        .collect();
+    // Runs of elements of equal vertical bending stiffness.
+    let ei = track.element_bending_stiffness_n_m2();
+    let mut sections: Vec<BeamSectionInfo> = Vec::new();
+    for (e, pair) in ei.iter().enumerate() {
+        let (s0, s1) = (track.supports()[e].s_m, track.supports()[e + 1].s_m);
+        match sections.last_mut() {
+            Some(last) if last.bending_stiffness_n_m2 == *pair => {
+                last.last_element = e as u32 + 1;
+                last.s_end_m = s1;
+            }
+            _ => sections.push(BeamSectionInfo {
+                first_element: e as u32 + 1,
+                last_element: e as u32 + 1,
+                s_start_m: s0,
+                s_end_m: s1,
+                bending_stiffness_n_m2: *pair,
+            }),
+        }
+    }
+    SleeperLayout {
+        sleepers,
+        sections,
+        lateral,
+    }
+}
+
 fn rail_of(side: Side) -> usize {
     match side {
         Side::Left => LEFT,
@@ -277,51 +328,13 @@ impl TrackModel for DiscreteTrackModel {
     }
 
     fn parts(&self) -> TrackParts {
-        let track = &self.track;
-        let sleepers = track
-            .supports()
-            .iter()
-            .enumerate()
-            .map(|(i, sup)| {
-                let info = self.layout.get(i);
-                SleeperInfo {
-                    s_m: sup.s_m,
-                    turnout_number: info.map_or(0, |l| l.turnout_number),
-                    panel: info.map_or(String::new(), |l| l.panel.clone()),
-                    mass_kg: sup.sleeper_mass_kg,
-                    length_m: sup.sleeper_length_m,
-                    rail_seat_y_m: sup.rail_seat_y_m,
-                    support: track.support_changes()[i],
-                    ballast_bilinear: track.ballast_law(i).bilinear,
-                }
-            })
-            .collect();
-        // Runs of elements of equal vertical bending stiffness.
-        let ei = track.element_bending_stiffness_n_m2();
-        let mut sections: Vec<BeamSectionInfo> = Vec::new();
-        for (e, pair) in ei.iter().enumerate() {
-            let (s0, s1) = (track.supports()[e].s_m, track.supports()[e + 1].s_m);
-            match sections.last_mut() {
-                Some(last) if last.bending_stiffness_n_m2 == *pair => {
-                    last.last_element = e as u32 + 1;
-                    last.s_end_m = s1;
-                }
-                _ => sections.push(BeamSectionInfo {
-                    first_element: e as u32 + 1,
-                    last_element: e as u32 + 1,
-                    s_start_m: s0,
-                    s_end_m: s1,
-                    bending_stiffness_n_m2: *pair,
-                }),
-            }
-        }
         TrackParts {
             travelling_units: false,
-            sleepers: Some(SleeperLayout {
-                sleepers,
-                sections,
-                lateral: self.lateral.is_some(),
-            }),
+            sleepers: Some(sleeper_layout(
+                &self.track,
+                &self.layout,
+                self.lateral.is_some(),
+            )),
         }
     }
 

@@ -10,3 +10,4 @@ pub mod replay;
 pub mod run;
 pub mod track_model;
 pub mod vehicle_on_track;
+pub mod window;

@@ -16,7 +16,7 @@ use super::replay::{
     RailNode, ReplayInput, ReplayRecorder, ReplaySettings, SleeperPose, TrackView,
 };
 use super::run::{Observer, Sample};
-use super::track_model::{SleeperLayout, SleeperSample, UnitSample};
+use super::track_model::{SleeperInfo, SleeperLayout, SleeperSample, UnitSample};
 use super::vehicle_on_track::VehicleOnTrack;
 use crate::contact::wheel_rail::WheelForces;
 
@@ -43,6 +43,22 @@ struct TrackTopics {
     sleeper: Vec<(usize, Topic<SleeperState>)>,
     /// Scratch: the sleepers' states of a sample.
     states: Vec<SleeperSample>,
+    /// The sleepers (0-based) `states` are of, when not all: a travelling
+    /// window's.
+    window: Option<std::ops::Range<usize>>,
+}
+
+impl TrackTopics {
+    /// The first sleeper (0-based) of the sample's states.
+    fn first(&self) -> usize {
+        self.window.as_ref().map_or(0, |w| w.start)
+    }
+
+    /// The layout of the sleepers of the sample's states.
+    fn sampled(&self) -> &[SleeperInfo] {
+        let first = self.first();
+        &self.layout.sleepers[first..first + self.states.len()]
+    }
 }
 
 impl<'r, W: Write + Seek> RunRecorder<'r, W> {
@@ -87,6 +103,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
                     rails: recorder.add_topic::<RailArray>("/track/rails")?,
                     sleeper,
                     states: Vec::new(),
+                    window: None,
                 })
             }
         };
@@ -170,6 +187,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
         }
         if let Some(topics) = &mut self.track {
             sys.track.sleeper_samples(x_t, v_t, a_t, &mut topics.states);
+            topics.window = sys.track.sleeper_window();
             write_track(self.recorder, topics, t_ns, ts)?;
         }
         if let Some(replay) = &mut self.replay {
@@ -199,7 +217,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
 
 /// The sleepers and rail nodes of a sample as the 3D replay draws them.
 fn track_view(topics: &TrackTopics) -> (Vec<SleeperPose>, Vec<RailNode>) {
-    let info = &topics.layout.sleepers;
+    let info = topics.sampled();
     let sleepers = info
         .iter()
         .zip(&topics.states)
@@ -234,16 +252,18 @@ fn write_track<W: Write + Seek>(
         topics.layout_written = true;
     }
     let lateral = layout.lateral;
+    let first = topics.first();
     let mut msg = SleeperArray {
         timestamp: ts,
         ..SleeperArray::default()
     };
+    // State `i` of the sample is of sleeper `first + i` (0-based).
     let state = |i: usize| {
         let st = &topics.states[i];
         SleeperState {
             timestamp: ts,
-            id: i as u32 + 1,
-            s_m: layout.sleepers[i].s_m,
+            id: (first + i) as u32 + 1,
+            s_m: layout.sleepers[first + i].s_m,
             railpad_left_n: st.railpad_n[0],
             railpad_right_n: st.railpad_n[1],
             ballast_left_n: st.ballast_n[0],
@@ -275,10 +295,17 @@ fn write_track<W: Write + Seek>(
             msg.railpad_lateral_left_n.push(st.railpad_lateral_left_n);
             msg.railpad_lateral_right_n.push(st.railpad_lateral_right_n);
         }
+        if topics.window.is_some() {
+            msg.id.push(st.id);
+        }
     }
     recorder.write(&topics.sleepers, t_ns, &msg)?;
+    // A listed sleeper outside a travelling window is not a DOF then:
+    // its topic has messages while it is in the window.
     for (i, topic) in &topics.sleeper {
-        recorder.write(topic, t_ns, &state(*i))?;
+        if let Some(k) = i.checked_sub(first).filter(|&k| k < n) {
+            recorder.write(topic, t_ns, &state(k))?;
+        }
     }
     let states = &topics.states;
     let rail = |pick: &dyn Fn(&SleeperSample) -> f64| states.iter().map(pick).collect::<Vec<f64>>();
@@ -291,7 +318,7 @@ fn write_track<W: Write + Seek>(
     };
     let rails = RailArray {
         timestamp: ts,
-        s_m: layout.sleepers.iter().map(|sl| sl.s_m).collect(),
+        s_m: topics.sampled().iter().map(|sl| sl.s_m).collect(),
         left_z_m: rail(&|st| st.rail_z_m[0]),
         left_pitch_rad: rail(&|st| st.rail_pitch_rad[0]),
         right_z_m: rail(&|st| st.rail_z_m[1]),

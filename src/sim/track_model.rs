@@ -212,6 +212,12 @@ pub trait TrackModel: std::fmt::Debug + Send {
     /// The fixed sleepers' states at `x`, `v`, `a` (none if the track has
     /// none).
     fn sleeper_samples(&self, _x: &[f64], _v: &[f64], _a: &[f64], _out: &mut Vec<SleeperSample>) {}
+    /// The sleepers (0-based, in the order of [`TrackParts::sleepers`])
+    /// that [`Self::sleeper_samples`] gives, when they are not all of them:
+    /// a travelling window's ([`super::window`]). `None`: all.
+    fn sleeper_window(&self) -> Option<std::ops::Range<usize>> {
+        None
+    }
     /// A copy, boxed.
     fn clone_box(&self) -> Box<dyn TrackModel>;
     /// The model as [`Any`], for callers that know its type (tests).

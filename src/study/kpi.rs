@@ -298,7 +298,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Kpis, KpiError> {
                 let acc = m.az_m_s2.get(k).map_or(f64::NAN, |a| a.abs());
                 for slot in std::iter::once(&mut track).chain(
                     sleeper_panel
-                        .get(k)
+                        // A window's arrays name their sleepers.
+                        .get(m.id.get(k).map_or(k, |&id| (id as usize).saturating_sub(1)))
                         .copied()
                         .flatten()
                         .and_then(|p| per_panel.get_mut(p)),

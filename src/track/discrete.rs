@@ -238,6 +238,28 @@ impl DiscreteTrack {
         self
     }
 
+    /// The sleepers `range` of this track as a track of their own (with
+    /// their supports, changes and ballast laws, and the elements between
+    /// them): the travelling window's part of the line
+    /// ([`crate::sim::window`]).
+    pub fn sub_track(&self, range: std::ops::Range<usize>) -> DiscreteTrack {
+        let nonlinear_ballast = self
+            .nonlinear_ballast
+            .iter()
+            .filter(|&&i| range.contains(&i))
+            .map(|&i| i - range.start)
+            .collect();
+        DiscreteTrack {
+            supports: self.supports[range.clone()].to_vec(),
+            element_bending_stiffness_n_m2: self.element_bending_stiffness_n_m2
+                [range.start..range.end - 1]
+                .to_vec(),
+            support_changes: self.support_changes[range.clone()].to_vec(),
+            ballast_laws: self.ballast_laws[range].to_vec(),
+            nonlinear_ballast,
+        }
+    }
+
     /// What changed the nominal support of each sleeper.
     pub fn support_changes(&self) -> &[SleeperSupport] {
         &self.support_changes

@@ -130,6 +130,21 @@ impl LateralTrack {
         })
     }
 
+    /// The sleepers `range` of this track as a track of their own (see
+    /// [`crate::track::discrete::DiscreteTrack::sub_track`]).
+    pub fn sub_track(&self, range: std::ops::Range<usize>) -> LateralTrack {
+        LateralTrack {
+            s_m: self.s_m[range.clone()].to_vec(),
+            rail_mass_kg: self.rail_mass_kg[range.clone()].to_vec(),
+            rail_yaw_inertia_kg_m2: self.rail_yaw_inertia_kg_m2[range.clone()].to_vec(),
+            sleeper_mass_kg: self.sleeper_mass_kg[range.clone()].to_vec(),
+            supports: self.supports[range.clone()].to_vec(),
+            element_bending_stiffness_n_m2: self.element_bending_stiffness_n_m2
+                [range.start..range.end - 1]
+                .to_vec(),
+        }
+    }
+
     /// Number of sleepers.
     pub fn sleeper_count(&self) -> usize {
         self.s_m.len()

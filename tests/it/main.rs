@@ -39,3 +39,4 @@ mod studies;
 mod turnout;
 mod turnout_convergence;
 mod validate_equals_run;
+mod window;

@@ -16,6 +16,7 @@ pub const SHIPPED_SCENARIOS: &[&str] = &[
     "straight_80kmh_coupled.json",
     "straight_80kmh_coupled_hanging_sleepers.json",
     "straight_80kmh_coupled_irregular.json",
+    "straight_80kmh_coupled_long_line.json",
     "straight_80kmh_moving_mass.json",
     "turnout_1200_1-18.5_diverging_100kmh_coupled.json",
     "turnout_300_1-9_diverging_50kmh_coupled.json",
