@@ -45,15 +45,29 @@ def run(name, scenario):
     return row
 
 short = run("200 sleepers, full", "scenarios/straight_80kmh_coupled.json")
-long = run("2000 sleepers, window", "scenarios/straight_80kmh_coupled_long_line.json")
-if extra == "--full-line":
+def edited(name, edit):
     doc = json.load(open("scenarios/straight_80kmh_coupled_long_line.json"))
-    del doc["track"]["window"]
-    doc["run"]["duration_s"] = 1.0
+    edit(doc)
     doc["vehicle"] = os.path.abspath("scenarios/" + doc["vehicle"])
     doc.pop("$schema", None)
-    path = f"{work}/full_line.json"
+    path = f"{work}/{name}.json"
     json.dump(doc, open(path, "w"))
+    return path
+
+def short_line(doc):
+    # The same window on the 200 sleepers of the shipped run, for its 4 s.
+    doc["track"]["sleeper_count"] = 200
+    doc["alignment"][0]["length_m"] = 120.0
+    doc["run"]["duration_s"] = 4.0
+    doc["run"]["recorded_sleepers"] = {"ids": [50, 100, 150]}
+
+run("200 sleepers, window", edited("short_window", short_line))
+long = run("2000 sleepers, window", "scenarios/straight_80kmh_coupled_long_line.json")
+if extra == "--full-line":
+    def full_line(doc):
+        del doc["track"]["window"]
+        doc["run"]["duration_s"] = 1.0
+    path = edited("full_line", full_line)
     run("2000 sleepers, full", path)
 wall = long["wall_per_sim_s"] / short["wall_per_sim_s"]
 size = long["mb_per_sim_s"] / short["mb_per_sim_s"]

@@ -47,8 +47,13 @@ use super::discrete_track::{sleeper_layout, DiscreteTrackModel, SleeperLabel};
 use super::equilibrium::{self, JacobianPattern};
 use super::track_model::{RailLoad, SleeperSample, TrackModel, TrackParts};
 
-/// Sleepers each of the window's wheels must stay inside its ends.
-pub const WHEEL_MARGIN_SLEEPERS: usize = 2;
+/// Sleepers each of the window's wheels must stay inside its ends: 5 at
+/// 0.6 m keep the wheel's deflection basin in the window (3 m, some three
+/// characteristic lengths `1/β` of the paper's rail on its supports, where
+/// the deflection has fallen to a few per cent). Measured on the straight
+/// coupled run: 50 sleepers (the wheels 5 inside) give every wheel's peak
+/// and RMS Q within 0.07 % of the full track's, 44 (2 inside) 8.5 % off.
+pub const WHEEL_MARGIN_SLEEPERS: usize = 5;
 
 /// Sleepers solved together for the line's static deflection, and the extra
 /// sleepers either side of them (the deflection of a change of support
@@ -552,12 +557,12 @@ mod tests {
     fn a_window_holds_the_vehicle_from_its_wheelbase_plus_the_margins_on() {
         // Reach 10.75 m (the shipped vehicle) at 0.6 m: the wheels span
         // 35.8 spacings plus one either side for the carbody's cell, plus
-        // the margins: the window needs 2 (10.75 + 0.6) / 0.6 + 2·2 + 1
-        // sleepers, rounded up to 43 by the integer half.
+        // the margins: the window needs 2 (10.75 + 0.6) / 0.6 + 2·5 + 1
+        // sleepers, 48.8, rounded up by the integer half.
         let s: Vec<f64> = (0..1000).map(|i| 0.3 + 0.6 * i as f64).collect();
         let holds = |w| window_holds_vehicle(&s, w, 10.75, 100.0, 400.0);
         let least = (2..=1000).find(|&w| holds(w)).unwrap();
-        assert!((42..=44).contains(&least), "{least}");
+        assert!((49..=50).contains(&least), "{least}");
         assert!(holds(least + 1) && holds(100) && holds(1000));
         assert!(!holds(least - 1));
     }

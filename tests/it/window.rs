@@ -109,19 +109,23 @@ fn windowed_equals_full(
     sleepers: usize,
     watched: &[usize],
 ) -> (u64, usize) {
-    let sleepers = std::env::var("W").map_or(sleepers, |w| w.parse().unwrap());
     let (full, none) = run_loads(loaded, watched);
     assert!(none.is_none());
     let (win, window) = run_loads(&with_window(loaded, sleepers), watched);
     let window = window.expect("the windowed run has a window");
-    let mut worst = 0.0f64;
+    // The largest relative difference of Q, railpad and ballast forces.
+    let mut worst = [0.0f64; 3];
     let mut failures = Vec::new();
     let mut check = |what: String, f: &[Option<f64>], w: &[Option<f64>], min_samples: usize| {
         let (pf, pw, n) = peak_rms(f, w);
         assert!(n >= min_samples, "{what}: {n} samples in common");
         for (k, name) in ["peak", "RMS"].iter().enumerate() {
             let rel = (pw[k] - pf[k]).abs() / pf[k].abs();
-            worst = worst.max(rel);
+            let kind = ["Q", "railpad", "ballast"]
+                .iter()
+                .position(|k| what.starts_with(k))
+                .unwrap();
+            worst[kind] = worst[kind].max(rel);
             if rel >= 0.01 {
                 failures.push(format!(
                     "{what}: {name} {:.1} N in the window, {:.1} N on the full track ({:.2} %)",
@@ -147,9 +151,11 @@ fn windowed_equals_full(
         }
     }
     eprintln!(
-        "window of {sleepers} sleepers: worst difference {:.3} %, {} moves",
-        100.0 * worst,
-        window.0
+        "window of {sleepers} sleepers, {} moves: largest difference in peak or RMS of Q {:.3} %, railpad {:.3} %, ballast {:.3} %",
+        window.0,
+        100.0 * worst[0],
+        100.0 * worst[1],
+        100.0 * worst[2]
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     window
@@ -224,7 +230,7 @@ fn a_window_too_short_for_the_vehicle_is_refused() {
             vec![
                 "track.window.sleepers = 30",
                 "too short for the vehicle",
-                "at least 4",
+                "at least 43 sleepers",
             ],
         ),
         (
