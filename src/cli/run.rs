@@ -112,6 +112,19 @@ pub(super) fn recorder_builder(
         .model_entry("track_model", loaded.scenario.track.model_name())
         .model_entry("dofs", dofs)
         .model_entry("vehicle_dofs", setup.system.vehicle.dof_count())
+        .model_entry("vehicle_topology", setup.system.vehicle.topology())
+        .model_entry(
+            // The bodies with a `/vehicle/<name>` topic, in order.
+            "vehicle_bodies",
+            setup
+                .system
+                .vehicle
+                .bodies()
+                .iter()
+                .map(|b| b.name)
+                .collect::<Vec<_>>()
+                .join(","),
+        )
         .model_entry("time_step_s", setup.run.time_step_s.get())
         .model_entry("integrator", setup.run.integrator.description())
         .model_entry("recording_rate_hz", setup.run.recording_rate_hz.get())
@@ -154,6 +167,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .into_iter()
             .chain(args.json.as_deref()),
     )?;
+    for leftover in trackdyn::output::leftovers(&args.output) {
+        eprintln!(
+            "note: {} is the recording of an earlier run to {} that was killed before it \
+             finished; `trackdyn recover {}` makes a valid recording of it ({})",
+            leftover.display(),
+            args.output.display(),
+            leftover.display(),
+            super::recover::default_output(&leftover).display()
+        );
+    }
     let setup_start = Instant::now();
     // The static equilibrium and the time step's check come before the
     // recording exists: a refused scenario leaves no file.
