@@ -336,8 +336,7 @@ fn build_on_ideal_track(loaded: &LoadedScenario) -> Result<RunSetup, InputError>
                 _ => None,
             };
             let recorded_sleepers = recorded_sleepers(&file, &run, track.sleeper_count(), None)?;
-            let g = &vehicle_params.geometry;
-            let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+            let reach = vehicle_params.reach_m();
             let track = super::window::track_model(
                 &file,
                 spec.window.as_ref(),

@@ -111,6 +111,16 @@ fn windowed_equals_full(
 ) -> (u64, usize) {
     let (full, none) = run_loads(loaded, watched);
     assert!(none.is_none());
+    windowed_equals(&full, loaded, sleepers, watched)
+}
+
+/// [`windowed_equals_full`] against the full track's `full` loads.
+fn windowed_equals(
+    full: &Loads,
+    loaded: &LoadedScenario,
+    sleepers: usize,
+    watched: &[usize],
+) -> (u64, usize) {
     let (win, window) = run_loads(&with_window(loaded, sleepers), watched);
     let window = window.expect("the windowed run has a window");
     // The largest relative difference of Q, railpad and ballast forces.
@@ -162,8 +172,9 @@ fn windowed_equals_full(
 }
 
 /// Plain straight track (the shipped coupled run, from 35 m so that the
-/// window moves from the start): 100 sleepers (60 m) around the vehicle
-/// against all 200.
+/// window moves from the start): 100 sleepers (60 m) around the vehicle,
+/// and the shortest window the run allows (49, the wheels 5 sleepers
+/// inside its ends), against all 200.
 #[test]
 fn a_window_on_plain_track_gives_the_full_tracks_loads() {
     let mut loaded = load("straight_80kmh_coupled.json");
@@ -171,10 +182,15 @@ fn a_window_on_plain_track_gives_the_full_tracks_loads() {
     run.start_s_m = Positive(35.0);
     run.duration_s = Positive(2.0);
     // Sleepers 100 and 120 (0-based 99, 119), passed mid-run.
-    let (moves, first) = windowed_equals_full(&loaded, 100, &[99, 119]);
-    // 44 m at 0.6 m: some 73 moves, the last window from sleeper 82 on.
-    assert!((70..=76).contains(&moves), "{moves} moves");
-    assert!(first > 70, "{first}");
+    let watched = [99, 119];
+    let (full, _) = run_loads(&loaded, &watched);
+    for sleepers in [100, 49] {
+        let (moves, first) = windowed_equals(&full, &loaded, sleepers, &watched);
+        // 44 m at 0.6 m: some 73 moves, the carbody ends at 79.4 m, nearest
+        // sleeper 133 (0-based 132).
+        assert!((70..=76).contains(&moves), "{moves} moves");
+        assert_eq!(first, 132 - sleepers / 2, "{sleepers}");
+    }
 }
 
 /// Three hanging sleepers (ids 99 to 101, voids of the shipped scenario)
@@ -230,7 +246,7 @@ fn a_window_too_short_for_the_vehicle_is_refused() {
             vec![
                 "track.window.sleepers = 30",
                 "too short for the vehicle",
-                "at least 43 sleepers",
+                "at least 49 sleepers",
             ],
         ),
         (
