@@ -41,3 +41,4 @@ mod turnout;
 mod turnout_convergence;
 mod validate_equals_run;
 mod vehicle_topologies;
+mod window;
