@@ -3,11 +3,11 @@
 //! And `trackdyn receptance` on the moving-mass track, beside the full one.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-use crate::util::{assert_refused_with_one_line, copy_with, Rng, BIN, ROOT};
+use crate::util::{assert_refused_with_one_line, copy_with, trackdyn, Rng};
 
 /// Table 1's values (Lau & Hoff 2018, Table 1), the ones the target is made
 /// from and the fits must find again.
@@ -19,14 +19,6 @@ const PAD_K_PATH: &str = "track.railpad.stiffness_n_per_m";
 const PAD_C_PATH: &str = "track.railpad.damping_n_s_per_m";
 const BALLAST_K_PATH: &str = "track.ballast.total_stiffness_n_per_m";
 const BALLAST_C_PATH: &str = "track.ballast.total_damping_n_s_per_m";
-
-fn trackdyn(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap()
-}
 
 fn ok(o: &Output) -> String {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

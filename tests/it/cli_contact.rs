@@ -1,20 +1,14 @@
 //! `trackdyn contact` as a process: JSON layout (docs/recording-contract.md), CSV rows, exit
 //! codes and one-line errors for bad input.
 
-use std::process::Command;
-
-use crate::util::assert_refused_with_one_line;
-
-fn trackdyn() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-}
+use crate::util::{assert_refused_with_one_line, command};
 
 #[test]
 fn json_and_csv_layout() {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("c.json");
     let csv = dir.path().join("c.csv");
-    let out = trackdyn()
+    let out = command()
         .args(["contact", "S1002", "60E1", "--inclination", "1:40"])
         .args([
             "--lateral-min-m",
@@ -90,7 +84,7 @@ fn json_and_csv_layout() {
 }
 
 fn fails_with_one_line(args: &[&str], expect: &str) {
-    let out = trackdyn().args(args).output().unwrap();
+    let out = command().args(args).output().unwrap();
     assert_refused_with_one_line(&out, &[expect]);
 }
 

@@ -2,11 +2,8 @@
 //! one-line errors with exit code 2 for bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn trackdyn() -> Command {
-    Command::new(crate::util::BIN)
-}
+use crate::util::command;
 
 fn data(rel: &str) -> PathBuf {
     Path::new(crate::util::ROOT)
@@ -18,7 +15,7 @@ fn data(rel: &str) -> PathBuf {
 fn json_layout() {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("c.json");
-    let out = trackdyn()
+    let out = command()
         .arg("contact-case")
         .arg(data("examples/mbench_a22_right.inp"))
         .arg("--json")
@@ -62,7 +59,7 @@ fn json_layout() {
     assert!((p["y_m"].as_f64().unwrap() - 0.7185).abs() < 1.5e-3);
     assert!((p["x_m"].as_f64().unwrap() - 0.0058).abs() < 1e-3);
     // Never an output replaced without --force.
-    let again = trackdyn()
+    let again = command()
         .arg("contact-case")
         .arg(data("examples/mbench_a22_right.inp"))
         .arg("--json")
@@ -102,7 +99,7 @@ fn broken(
         )
         .unwrap();
     }
-    let out = trackdyn()
+    let out = command()
         .arg("contact-case")
         .arg(root.join("examples_s+c/x.inp"))
         .output()
@@ -115,7 +112,7 @@ fn broken(
 
 #[test]
 fn the_example_runs() {
-    let out = trackdyn()
+    let out = command()
         .arg("contact-case")
         .arg(data("testbank/examples_s+c/cross+wing.inp"))
         .output()

@@ -5,9 +5,7 @@
 //! μ = 0.3, η = −6.25e-4, φ = 6.25e-4 1/mm; FASTSIM with parabolic bound on
 //! 40×40 elements in the ellipse gives FY/(μ FN) = −0.6118.
 
-use std::process::Command;
-
-use crate::util::assert_refused_with_one_line;
+use crate::util::{assert_refused_with_one_line, command};
 
 const CASE: [&str; 16] = [
     "--semi-axis-a-m",
@@ -29,7 +27,7 @@ const CASE: [&str; 16] = [
 ];
 
 fn creep(extra: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_trackdyn"))
+    command()
         .arg("creep")
         .args(CASE)
         .args(extra)
@@ -176,11 +174,7 @@ fn bad_values_exit_2() {
         } else {
             args.extend([flag, value]);
         }
-        let out = Command::new(env!("CARGO_BIN_EXE_trackdyn"))
-            .arg("creep")
-            .args(&args)
-            .output()
-            .unwrap();
+        let out = command().arg("creep").args(&args).output().unwrap();
         assert_refused_with_one_line(&out, &[needle]);
     }
 }

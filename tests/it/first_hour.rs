@@ -2,17 +2,9 @@
 //! before any work, nothing replaced without `--force`, patterns that match
 //! nothing refused, answers instead of riddles, words instead of Rust's.
 
-use std::process::{Command, Output};
+use std::process::Output;
 
-use crate::util::{self as scenario_copy, BIN, ROOT};
-
-fn trackdyn(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap()
-}
+use crate::util::{self as scenario_copy, trackdyn};
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()

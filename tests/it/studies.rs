@@ -10,7 +10,7 @@ use serde_json::{json, Value};
 use trackdyn::record::read::scan;
 use trackdyn::record::schemas::{SleeperArray, WheelRailContact};
 
-use crate::util::{BIN, ROOT};
+use crate::util::{trackdyn, BIN, ROOT};
 
 fn scenario(name: &str) -> String {
     Path::new(ROOT)
@@ -24,10 +24,6 @@ fn write_sweep(dir: &Path, name: &str, sweep: &Value) -> PathBuf {
     let path = dir.join(name);
     std::fs::write(&path, serde_json::to_string_pretty(sweep).unwrap()).unwrap();
     path
-}
-
-fn trackdyn(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
 }
 
 fn text(o: &Output) -> String {

@@ -12,14 +12,17 @@ pub const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 /// The `trackdyn` binary under test.
 pub const BIN: &str = env!("CARGO_BIN_EXE_trackdyn");
 
-/// Runs the `trackdyn` binary with `args`, from the repository's root (so
-/// that `scenarios/...` names a shipped file), and waits for it.
+/// The `trackdyn` binary as a command to which arguments are added, run from
+/// the repository's root (so that `scenarios/...` names a shipped file).
+pub fn command() -> Command {
+    let mut command = Command::new(BIN);
+    command.current_dir(ROOT);
+    command
+}
+
+/// Runs the `trackdyn` binary with `args` (see [`command`]) and waits for it.
 pub fn trackdyn(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(ROOT)
-        .output()
-        .unwrap()
+    command().args(args).output().unwrap()
 }
 
 /// `scenarios/NAME`.

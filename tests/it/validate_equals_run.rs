@@ -5,16 +5,12 @@
 //! beyond the stability limits, runs that leave the track).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::{json, Value};
 
 use crate::shipped;
-use crate::util::BIN;
-
-fn trackdyn(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
-}
+use crate::util::trackdyn;
 
 /// `scenarios/NAME` as JSON, its file references made absolute so that a
 /// copy can live in a temporary folder.

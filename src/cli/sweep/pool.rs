@@ -1,0 +1,220 @@
+//! Running a sweep's variants: a pool of worker threads, each variant's run
+//! recorded and summarised in `runs/<id>.json`, a failure kept as a row.
+
+use super::*;
+
+/// What one variant's run ended in.
+pub(super) struct Outcome {
+    pub(super) status: String,
+    pub(super) wall_s: f64,
+}
+
+/// Runs the variants `todo` (indices into `ids`) on `jobs` threads, each
+/// run single-threaded, with a progress bar over runs.
+pub(super) fn run_pool(
+    dir: &Path,
+    ids: &[String],
+    todo: &[usize],
+    jobs: usize,
+    stop: &Arc<AtomicBool>,
+    quiet: bool,
+) -> anyhow::Result<()> {
+    let show = !quiet && std::io::stderr().is_terminal();
+    let bar = if show {
+        let bar = indicatif::ProgressBar::new(todo.len() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40}] {pos}/{len} runs, ETA {eta} {msg}",
+            )
+            .expect("a valid template")
+            .progress_chars("=> "),
+        );
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let next = AtomicUsize::new(0);
+    let (tx, rx) = mpsc::channel::<(usize, anyhow::Result<Outcome>)>();
+    let mut first_error: Option<anyhow::Error> = None;
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(todo.len()).max(1) {
+            let tx = tx.clone();
+            let next = &next;
+            scope.spawn(move || loop {
+                if stop.load(Ordering::Relaxed) {
+                    break;
+                }
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&index) = todo.get(k) else {
+                    break;
+                };
+                let id = &ids[index];
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    run_variant(dir, id, stop)
+                }))
+                .unwrap_or_else(|panic| {
+                    let what = panic
+                        .downcast_ref::<String>()
+                        .cloned()
+                        .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+                        .unwrap_or_else(|| "a panic".to_owned());
+                    record_failure(
+                        dir,
+                        id,
+                        "panicked",
+                        &format!("trackdyn panicked: {what}"),
+                        0.0,
+                    )
+                });
+                if tx.send((index, result)).is_err() {
+                    break;
+                }
+            });
+        }
+        drop(tx);
+        for (index, result) in rx {
+            let id = &ids[index];
+            match result {
+                Ok(o) if o.status == "interrupted" => {}
+                Ok(o) => {
+                    bar.inc(1);
+                    let line = format!("{id}: {} ({:.2} s)", o.status, o.wall_s);
+                    if show {
+                        bar.set_message(line);
+                    } else if !quiet {
+                        eprintln!("{line}");
+                    }
+                }
+                Err(e) => {
+                    stop.store(true, Ordering::Relaxed);
+                    first_error.get_or_insert(e.context(format!("variant {id}")));
+                }
+            }
+        }
+    });
+    bar.finish_and_clear();
+    match first_error {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+/// The failure kinds of a run, as the table's `status` names them.
+pub(super) fn failure_kind(e: &RunError) -> &'static str {
+    match e {
+        RunError::NonFinite { .. } => "unstable",
+        RunError::ContactLost { .. } => "contact_lost",
+        RunError::Penetration { .. } => "penetration",
+        RunError::Contact { .. } => "contact_failed",
+        RunError::Equilibrium(_) => "no_equilibrium",
+        RunError::TimeStepTooLarge { .. } | RunError::TimeStepTooLargeForDamping { .. } => {
+            "time_step_too_large"
+        }
+        RunError::Interrupted { .. } => "interrupted",
+        _ => "failed",
+    }
+}
+
+pub(super) fn record_failure(
+    dir: &Path,
+    id: &str,
+    status: &str,
+    error: &str,
+    wall_s: f64,
+) -> anyhow::Result<Outcome> {
+    replace_file(
+        &run_json_path(dir, id),
+        &pretty(&json!({"id": id, "status": status, "error": error})),
+    )?;
+    Ok(Outcome {
+        status: status.to_owned(),
+        wall_s,
+    })
+}
+
+/// Runs one variant of the sweep in `dir` and writes `runs/<id>.mcap` and
+/// `runs/<id>.json` (status, summary and KPIs). A failed run is an outcome
+/// with its status; an interrupted one leaves nothing. `Err` only when the
+/// outcome cannot be written.
+pub(super) fn run_variant(dir: &Path, id: &str, stop: &AtomicBool) -> anyhow::Result<Outcome> {
+    let scenario = dir.join("scenarios").join(format!("{id}.json"));
+    let output = run_mcap_path(dir, id);
+    let partial = RecordingFile::partial_path(&output);
+    for stale in [&output, &partial, &run_json_path(dir, id)] {
+        let _ = std::fs::remove_file(stale);
+    }
+    let start = Instant::now();
+    let failed = |status: &str, message: String| {
+        record_failure(dir, id, status, &message, start.elapsed().as_secs_f64())
+    };
+    let loaded = match trackdyn::scenario::load(&scenario) {
+        Ok(l) => l,
+        Err(e) => return failed("bad_scenario", e.message),
+    };
+    let mut setup = match trackdyn::sim::build::build(&loaded) {
+        Ok(s) => s,
+        Err(e) => return failed("bad_scenario", e.message),
+    };
+    let dofs = setup.system.dof_count();
+    let builder = crate::cli::run::recorder_builder(&loaded, &setup, &scenario)?;
+    let prepared = match simrun::prepare(&mut setup) {
+        Ok(p) => p,
+        Err(e) => return failed(failure_kind(&e), e.to_string()),
+    };
+    let mut file = RecordingFile::create(&output, builder)
+        .with_context(|| format!("{}: cannot create", output.display()))?;
+    let setup_time = start.elapsed().as_secs_f64();
+    let run_start = Instant::now();
+    let result = {
+        let mut observer = RunRecorder::new(&mut file, &setup.system, &setup.recorded_sleepers)?
+            .with_replay(crate::cli::run::replay_settings(&loaded, &setup))?;
+        simrun::run_from(&mut setup, prepared, &mut observer, &mut |_| {}, stop)
+    };
+    let wall = run_start.elapsed().as_secs_f64();
+    let stats = match result {
+        Ok(stats) => stats,
+        Err(e) => {
+            let kept = file.finish_early(&e.to_string());
+            if matches!(e, RunError::Interrupted { .. }) {
+                // Nothing half-way: the variant stays pending.
+                if let Ok((p, _)) = kept {
+                    let _ = std::fs::remove_file(p);
+                }
+                return Ok(Outcome {
+                    status: "interrupted".into(),
+                    wall_s: wall,
+                });
+            }
+            let where_ = match kept {
+                Ok((p, _)) => format!("; the recording so far is in {}", p.display()),
+                Err(_) => String::new(),
+            };
+            return failed(failure_kind(&e), format!("{e}{where_}"));
+        }
+    };
+    let (path, summary) = file.finish()?;
+    let kpis = trackdyn::study::kpi::from_file(&path)
+        .with_context(|| format!("{}: KPIs", path.display()))?;
+    let rtf = stats.simulated_time_s / wall;
+    replace_file(
+        &run_json_path(dir, id),
+        &pretty(&json!({
+            "id": id,
+            "status": "ok",
+            "simulated_time_s": stats.simulated_time_s,
+            "wall_time_s": wall,
+            "real_time_factor": rtf,
+            "setup_time_s": setup_time,
+            "steps": stats.steps,
+            "dofs": dofs,
+            "messages": summary.message_count,
+            "output": format!("{id}.mcap"),
+            "kpi_names": kpis.names(),
+            "kpis": kpis.to_json(),
+        })),
+    )?;
+    Ok(Outcome {
+        status: "ok".into(),
+        wall_s: wall + setup_time,
+    })
+}
