@@ -43,7 +43,7 @@ impl RecordingFile {
             .create_new(true)
             .open(&temporary)
             .map_err(|e| file_error(&temporary, e))?;
-        let recorder = builder.create(BufWriter::with_capacity(1 << 20, file))?;
+        let recorder = builder.create_threaded(BufWriter::with_capacity(1 << 20, file))?;
         Ok(Self {
             recorder: Some(recorder),
             temporary,

@@ -436,6 +436,10 @@ pub struct DiscreteTurnoutSpec {
     /// Bilinear ballast (stiffer beyond a deflection) under every sleeper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ballast_bilinear: Option<real_track::BilinearBallastSpec>,
+    /// A travelling window: only the sleepers around the vehicle are DOFs
+    /// (absent: every sleeper of the track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<real_track::TrackWindowSpec>,
 }
 
 /// Reads the variant named by `model` with the field paths inside it kept
@@ -571,6 +575,15 @@ impl Track {
         }
     }
 
+    /// The travelling window of a discrete track, if any.
+    pub fn window(&self) -> Option<&real_track::TrackWindowSpec> {
+        match self {
+            Self::Discrete(t) => t.window.as_ref(),
+            Self::DiscreteTurnout(t) => t.window.as_ref(),
+            Self::MovingMass(_) => None,
+        }
+    }
+
     /// The sleeper overrides (none on the moving-mass track).
     pub fn sleeper_overrides(&self) -> &[real_track::SleeperOverrideSpec] {
         match self {
@@ -655,6 +668,10 @@ pub struct DiscreteTrackSpec {
     /// Bilinear ballast (stiffer beyond a deflection) under every sleeper.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ballast_bilinear: Option<real_track::BilinearBallastSpec>,
+    /// A travelling window: only the sleepers around the vehicle are DOFs
+    /// (absent: every sleeper of the track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub window: Option<real_track::TrackWindowSpec>,
 }
 
 /// Lateral flexibility of the discrete track.
@@ -1048,8 +1065,7 @@ impl Scenario {
             Some(t) => t.placement.model_length_m.get(),
             None => self.alignment.iter().map(|s| s.length_m.get()).sum(),
         };
-        let g = &vehicle.geometry;
-        let reach = g.bogie_pivot_semi_distance_m.get() + g.semi_wheelbase_m.get();
+        let reach = vehicle.reach_m();
         let mut first = (0.0_f64, "the track's start");
         let mut last = (length, "the track's end");
         // The discrete track's wheels must stay between its first and last
