@@ -779,12 +779,16 @@ impl ContactGeometry {
         })
     }
 
-    /// Precomputes the lookup table over `grid`.
+    /// Precomputes the lookup table over `grid`, the right wheel's nodes on
+    /// a second thread (each side's nodes are the same whichever thread
+    /// computes them; a plain track's set-up is mostly this table).
     pub fn table(&self, grid: TableGrid) -> Result<ContactTable, crate::InputError> {
-        ContactTable::from_sides(
-            self.table_side(grid, Side::Left)?,
-            self.table_side(grid, Side::Right)?,
-        )
+        let (left, right) = std::thread::scope(|scope| {
+            let right = scope.spawn(|| self.table_side(grid, Side::Right));
+            let left = self.table_side(grid, Side::Left);
+            (left, right.join().expect("the table thread panicked"))
+        });
+        ContactTable::from_sides(left?, right?)
     }
 
     /// Precomputes the nodes of one wheel of the lookup table over `grid`.

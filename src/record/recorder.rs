@@ -293,9 +293,9 @@ impl RecorderBuilder {
 }
 
 /// Bytes of encoded messages gathered before they go to the writer thread:
-/// about a coupled run's sample (some 150 kB), so that the hand-overs are
-/// rare and the memory in flight small.
-const BATCH_BYTES: usize = 128 * 1024;
+/// a few hand-overs per coupled-run sample (some 150 kB), a few hundred a
+/// second, and little memory in flight (peak memory is a target of its own).
+const BATCH_BYTES: usize = 64 * 1024;
 
 /// Batches in flight between the simulation and the writer thread; the
 /// simulation waits when the writer falls this far behind.
