@@ -95,9 +95,11 @@ fn validate_and_run_agree_on_the_shipped_scenarios_and_their_mutations() {
         let mut long = doc.clone();
         long["run"]["duration_s"] = json!(100.0);
         cases.push((format!("{stem}.too_long"), long, 2));
-        // Before the start of the track: refused.
+        // Before the start of the track: refused. −1 m puts every vehicle's
+        // wheels off the track; 0.5 m does so only for vehicles with
+        // wheelsets behind the carbody, not for the quarter car.
         let mut early = doc.clone();
-        early["run"]["start_s_m"] = json!(0.5);
+        early["run"]["start_s_m"] = json!(-1.0);
         cases.push((format!("{stem}.too_early"), early, 2));
         // A recording rate that does not divide the step: refused.
         let mut rate = doc.clone();
