@@ -8,6 +8,15 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
+    // A reader that closes the pipe early (`trackdyn inspect REC | head`)
+    // ends the command quietly, as it ends other Unix tools; Rust's default
+    // (SIGPIPE ignored) would make the next `println!` panic instead.
+    #[cfg(unix)]
+    // SAFETY: at the start of main, before any other thread exists, setting
+    // a signal's disposition to its default races with nothing.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     // One thread: runs are deterministic and benchmarks measure one core.
     faer::set_global_parallelism(faer::Par::Seq);
     let args = match cli::Cli::try_parse() {

@@ -289,3 +289,30 @@ fn receptance_and_modes_work_on_the_turnout_track() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.contains("5 lowest of 1194 modes"), "{text}");
 }
+
+/// `trackdyn schema | head -1`: the reader closes the pipe after one line.
+/// The command must end quietly (killed by SIGPIPE, as other Unix tools
+/// are), not panic in `println!` with a stack trace. The pipe's read end is
+/// closed before the command writes, so every write meets a closed pipe.
+#[cfg(unix)]
+#[test]
+fn a_reader_that_closes_the_pipe_early_gets_no_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = crate::util::command()
+        .arg("schema")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let e = stderr(&out);
+    assert!(!e.contains("panicked"), "{e}");
+    assert_eq!(
+        out.status.signal(),
+        Some(libc::SIGPIPE),
+        "{:?}: {e}",
+        out.status
+    );
+}
