@@ -205,32 +205,8 @@ impl RecorderBuilder {
     /// `software` and `model` metadata and the scenario attachment, so that
     /// even a recording finished before its first message says what it is.
     pub fn create<W: Write + Seek>(self, out: W) -> Result<McapRecorder<W>, RecordError> {
-        let options = WriteOptions::new()
-            .profile("")
-            .library(format!(
-                "{} {}",
-                self.software_name,
-                env!("CARGO_PKG_VERSION")
-            ))
-            .use_chunks(true)
-            .chunk_size(Some(self.chunk_size_bytes))
-            .compression(Some(Compression::Zstd))
-            .compression_level(self.zstd_level)
-            // One thread: the simulation owns the cores, and single-threaded
-            // zstd output does not depend on the machine's core count.
-            .compression_threads(0)
-            .emit_message_indexes(true)
-            .emit_chunk_indexes(true)
-            .emit_statistics(true)
-            .emit_summary_offsets(true)
-            .emit_metadata_indexes(true)
-            .emit_attachment_indexes(true)
-            .repeat_schemas(true)
-            .repeat_channels(true)
-            .calculate_chunk_crcs(true)
-            .calculate_data_section_crc(true)
-            .calculate_summary_section_crc(true)
-            .calculate_attachment_crcs(true);
+        let library = format!("{} {}", self.software_name, env!("CARGO_PKG_VERSION"));
+        let options = write_options("", &library, self.chunk_size_bytes, self.zstd_level);
         let mut writer = options.create(out)?;
 
         let meta = |name: &str, entries: &[(&str, &str)]| Metadata {
@@ -779,6 +755,38 @@ impl<W: Write + Seek> McapRecorder<W> {
         };
         Ok((writer.into_inner(), result))
     }
+}
+
+/// The MCAP writer's settings of every recording trackdyn writes (a run's,
+/// a recovered one's): chunked, zstd, every index, statistics and CRC.
+pub(crate) fn write_options(
+    profile: &str,
+    library: &str,
+    chunk_size_bytes: u64,
+    zstd_level: u32,
+) -> WriteOptions {
+    WriteOptions::new()
+        .profile(profile)
+        .library(library)
+        .use_chunks(true)
+        .chunk_size(Some(chunk_size_bytes))
+        .compression(Some(Compression::Zstd))
+        .compression_level(zstd_level)
+        // One thread: the simulation owns the cores, and single-threaded
+        // zstd output does not depend on the machine's core count.
+        .compression_threads(0)
+        .emit_message_indexes(true)
+        .emit_chunk_indexes(true)
+        .emit_statistics(true)
+        .emit_summary_offsets(true)
+        .emit_metadata_indexes(true)
+        .emit_attachment_indexes(true)
+        .repeat_schemas(true)
+        .repeat_channels(true)
+        .calculate_chunk_crcs(true)
+        .calculate_data_section_crc(true)
+        .calculate_summary_section_crc(true)
+        .calculate_attachment_crcs(true)
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use std::io::{self, BufWriter, Read, Seek, Write};
 use std::path::Path;
 
 use mcap::records::{Metadata, Record};
-use mcap::{Attachment, Compression, McapError, WriteOptions, Writer, MAGIC};
+use mcap::{Attachment, McapError, WriteOptions, Writer, MAGIC};
 
 use super::read::{walk, Defined, ReadError};
 use super::{DEFAULT_CHUNK_SIZE_BYTES, DEFAULT_ZSTD_LEVEL};
@@ -48,26 +48,12 @@ pub enum RecoverError {
 /// The writer's settings of a recording (those of
 /// [`super::McapRecorder`]), with the damaged file's header fields.
 fn write_options(profile: &str, library: &str) -> WriteOptions {
-    WriteOptions::new()
-        .profile(profile)
-        .library(library)
-        .use_chunks(true)
-        .chunk_size(Some(DEFAULT_CHUNK_SIZE_BYTES))
-        .compression(Some(Compression::Zstd))
-        .compression_level(DEFAULT_ZSTD_LEVEL)
-        .compression_threads(0)
-        .emit_message_indexes(true)
-        .emit_chunk_indexes(true)
-        .emit_statistics(true)
-        .emit_summary_offsets(true)
-        .emit_metadata_indexes(true)
-        .emit_attachment_indexes(true)
-        .repeat_schemas(true)
-        .repeat_channels(true)
-        .calculate_chunk_crcs(true)
-        .calculate_data_section_crc(true)
-        .calculate_summary_section_crc(true)
-        .calculate_attachment_crcs(true)
+    super::recorder::write_options(
+        profile,
+        library,
+        DEFAULT_CHUNK_SIZE_BYTES,
+        DEFAULT_ZSTD_LEVEL,
+    )
 }
 
 /// The writer, created on the first record (the header, in a sound file).
