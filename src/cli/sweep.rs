@@ -23,7 +23,7 @@ use trackdyn::sim::contact_tables::ContactTableCache;
 use trackdyn::sim::recording::RunRecorder;
 use trackdyn::sim::run::{self as simrun, RunError};
 use trackdyn::solver::integrator::Dynamics;
-use trackdyn::study::table::{Row, Table};
+use trackdyn::study::table::{read_rows, read_summary, KpiNames, Table};
 use trackdyn::study::{self, slurm, SweepSpec, Variant};
 use trackdyn::InputError;
 
@@ -216,6 +216,33 @@ fn replace_file(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         })
 }
 
+/// [`replace_file`] with the bytes `write` writes (buffered) instead.
+fn replace_file_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> anyhow::Result<()>,
+) -> anyhow::Result<()> {
+    let tmp = trackdyn::output::temporary_path(path);
+    let result = (|| {
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        write(&mut out)?;
+        out.into_inner().map_err(|e| e.into_error())?;
+        // The old table removed first: renamed over, ext4 writes the new
+        // one out before the rename returns (its `auto_da_alloc`), 40-140
+        // ms for each of a 10,000-variant sweep's tables (strace -T); the
+        // table is whole under its temporary name until the rename.
+        match std::fs::remove_file(path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e.into()),
+            _ => {}
+        }
+        std::fs::rename(&tmp, path)?;
+        anyhow::Ok(())
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow::anyhow!("{}: cannot write: {e:#}", path.display())
+    })
+}
+
 fn pretty(v: &Value) -> Vec<u8> {
     let mut text = serde_json::to_vec_pretty(v).expect("plain JSON");
     text.push(b'\n');
@@ -235,11 +262,13 @@ fn run_mcap_path(dir: &Path, id: &str) -> PathBuf {
 }
 
 /// The status in `runs/<id>.json`, `None` for a run that has not ended.
-fn run_status(dir: &Path, id: &str) -> Option<(String, Value)> {
-    let text = std::fs::read_to_string(run_json_path(dir, id)).ok()?;
-    let v: Value = serde_json::from_str(&text).ok()?;
-    let status = v.get("status")?.as_str()?.to_owned();
-    Some((status, v))
+fn run_status(dir: &Path, id: &str) -> Option<String> {
+    let summary = read_summary(
+        &run_json_path(dir, id),
+        &mut Vec::new(),
+        &mut KpiNames::default(),
+    )?;
+    Some(summary.status)
 }
 
 pub fn run(args: Args) -> anyhow::Result<()> {
@@ -286,12 +315,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // there), for every variant still to run, before anything is written;
     // what `run` refuses as input is refused here, with its message.
     let to_check: Vec<usize> = (0..variants.len())
-        .filter(|&k| !matches!(run_status(&args.dir, &variants[k].id), Some((s, _)) if s == "ok"))
+        .filter(|&k| run_status(&args.dir, &variants[k].id).is_none_or(|s| s != "ok"))
         .collect();
     // One set of contact tables for the checks and the runs: a table is
     // computed once for all the variants that share its inputs.
     let tables = ContactTableCache::default();
     let checked = Instant::now();
+    let checked_cpu = cpu_time_s();
     // A local sweep's runs start from their checks' prepared models (kept
     // within a memory budget); a Slurm task builds its own.
     let kept = Kept::new(variants.len(), !args.slurm);
@@ -323,9 +353,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             )
         };
         eprintln!(
-            "{file}: {} variants built and checked (equilibrium, time step) in {:.1} s; {computed} distinct contact table{} computed, shared with the runs{reused}",
+            "{file}: {} variants built and checked (equilibrium, time step) in {:.2} s (CPU {:.2} s); {computed} distinct contact table{} computed, shared with the runs{reused}",
             to_check.len(),
             checked.elapsed().as_secs_f64(),
+            cpu_time_s() - checked_cpu,
             if computed == 1 { "" } else { "s" }
         );
     }
@@ -357,7 +388,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let todo: Vec<usize> = variants
         .iter()
         .enumerate()
-        .filter(|(_, v)| !matches!(run_status(&args.dir, &v.id), Some((s, _)) if s == "ok"))
+        .filter(|(_, v)| run_status(&args.dir, &v.id).is_none_or(|s| s != "ok"))
         .map(|(k, _)| k)
         .collect();
     eprintln!(
@@ -467,6 +498,21 @@ impl Kept {
             .filter(|s| s.lock().expect("no panics holding it").is_some())
             .count()
     }
+}
+
+/// The CPU time the process has used (user and system, every thread), in
+/// seconds; 0 where it cannot be read.
+fn cpu_time_s() -> f64 {
+    // SAFETY: getrusage writes the struct it is given and nothing else.
+    let usage = unsafe {
+        let mut usage: libc::rusage = std::mem::zeroed();
+        if libc::getrusage(libc::RUSAGE_SELF, &mut usage) != 0 {
+            return 0.0;
+        }
+        usage
+    };
+    let s = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    s(usage.ru_utime) + s(usage.ru_stime)
 }
 
 /// The process's resident memory (Linux: `/proc/self/statm`), `None`
@@ -697,7 +743,7 @@ pub fn run_task(args: TaskArgs) -> anyhow::Result<()> {
             n.saturating_sub(1)
         ))
     })?;
-    if matches!(run_status(&args.dir, &variant.id), Some((s, _)) if s == "ok") {
+    if run_status(&args.dir, &variant.id).is_some_and(|s| s == "ok") {
         println!("{}: done already", variant.id);
         return Ok(());
     }
@@ -741,37 +787,40 @@ pub fn run_task(args: TaskArgs) -> anyhow::Result<()> {
 }
 
 /// Reads the runs present and writes `results.csv`, `results.parquet` and
-/// `results.jsonl`.
+/// `results.jsonl` (the three at once).
 fn collect(dir: &Path) -> anyhow::Result<Table> {
     let table = read_table(dir)?;
-    replace_file(&dir.join("results.csv"), table.to_csv().as_bytes())?;
-    let parquet = table
-        .to_parquet()
-        .context("cannot write the results table as Parquet")?;
-    replace_file(&dir.join("results.parquet"), &parquet)?;
-    replace_file(&dir.join("results.jsonl"), table.to_json_lines().as_bytes())?;
+    std::thread::scope(|scope| {
+        let csv = scope
+            .spawn(|| replace_file_with(&dir.join("results.csv"), |out| Ok(table.write_csv(out)?)));
+        let parquet = scope.spawn(|| {
+            replace_file_with(&dir.join("results.parquet"), |out| {
+                table
+                    .write_parquet(out)
+                    .context("cannot write the results table as Parquet")?;
+                Ok(())
+            })
+        });
+        let json_lines = scope.spawn(|| {
+            replace_file_with(&dir.join("results.jsonl"), |out| {
+                Ok(table.write_json_lines(out)?)
+            })
+        });
+        for writer in [csv, parquet, json_lines] {
+            writer.join().expect("writing a table does not panic")?;
+        }
+        anyhow::Ok(())
+    })?;
     Ok(table)
 }
 
+/// The results table of the runs present in `dir` (their summaries read on
+/// as many threads as there are cores).
 fn read_table(dir: &Path) -> anyhow::Result<Table> {
     let manifest = read_manifest(dir)?;
-    let rows: Vec<Row> = manifest
-        .variants
-        .iter()
-        .map(|v| {
-            let (status, summary) = match run_status(dir, &v.id) {
-                Some((s, summary)) => (s, Some(summary)),
-                None => ("pending".to_owned(), None),
-            };
-            Row {
-                id: v.id.clone(),
-                status,
-                values: v.values.clone(),
-                summary,
-            }
-        })
-        .collect();
-    Ok(Table::build(&manifest.columns, &rows))
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (rows, names) = read_rows(&dir.join("runs"), &manifest.variants, threads);
+    Ok(Table::build(&manifest.columns, &rows, &names))
 }
 
 struct Counts {
