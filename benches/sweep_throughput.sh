@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sweep throughput: the same sweep of short runs on one job and on two,
 # the runs per second of each, their ratio, and the sweep's overhead per run
-# (its wall time less the runs' own set-up and simulation time, per run).
+# (its wall time on its cores less the runs' own set-up, done in the
+# up-front checks, and simulation time, per run).
 # Target (issue 16): two jobs on 2 cores at least 1.9x one job's rate, an
 # overhead under 50 ms a run; and the machine's own two-process rate as
 # controls. Usage: benches/sweep_throughput.sh [RUNS]
@@ -54,15 +55,26 @@ wall, cpu = map(float, open(timing).read().split())
 runs = [json.load(open(p)) for p in glob.glob(f"{d}/runs/*.json")]
 own = sum(r["wall_time_s"] + r["setup_time_s"] for r in runs)
 # The up-front checks (every variant built and prepared before any run)
-# are one more set-up per variant; the sweep prints their time.
-m = re.search(r"built and checked .* in ([0-9.]+) s", open(log).read())
-checks = float(m.group(1)) if m else 0.0
-over = (wall * jobs - own) / len(runs) * 1e3
+# build each variant's model, its contact tables and its static
+# equilibrium; a run whose check kept its model starts from it, so for
+# those runs the checks' CPU time is the runs' own set-up, done earlier.
+# The overhead is the rest: the sweep's wall time on `jobs` cores less the
+# runs' own set-up and simulation time and that CPU time of the checks
+# (what the checks cost beyond it, their cores left idle, is overhead).
+text = open(log).read()
+m = re.search(r"built and checked .* in ([0-9.]+) s \(CPU ([0-9.]+) s\)", text)
+checks, checks_cpu = (float(m.group(1)), float(m.group(2))) if m else (0.0, 0.0)
+m = re.search(r"(\d+) of the checked models kept", text)
+kept = int(m.group(1)) if m else 0
+setup_in_checks = checks_cpu * kept / len(runs)
+over = (wall * jobs - own - setup_in_checks) / len(runs) * 1e3
+over_with_checks = (wall * jobs - own) / len(runs) * 1e3
 setup = sum(r["setup_time_s"] for r in runs) / len(runs) * 1e3
 print(f"jobs {jobs}: {len(runs)} runs in {wall:.2f} s = {len(runs) / wall:.3f} runs/s; "
-      f"overhead {over:.0f} ms per run, of which the up-front checks {checks * jobs / len(runs) * 1e3:.0f} ms "
-      f"and the rest (process, KPIs, table) {over - checks * jobs / len(runs) * 1e3:.0f} ms; "
-      f"the runs' own set-up {setup:.0f} ms each; "
+      f"overhead {over:.0f} ms per run; "
+      f"the runs' set-up {setup_in_checks / len(runs) * 1e3:.0f} ms each in the checks ({kept} models kept; "
+      f"checks {checks:.2f} s, CPU {checks_cpu:.2f} s) and {setup:.0f} ms in the run; "
+      f"overhead counting the checks' wall time as overhead {over_with_checks:.0f} ms; "
       f"cores busy {cpu / wall:.2f}, CPU {cpu / len(runs) * 1e3:.0f} ms per run")
 open(f"{d}/rate", "w").write(str(len(runs) / wall))
 PY

@@ -764,7 +764,8 @@ pub fn run_task(args: TaskArgs) -> anyhow::Result<()> {
     // CPU).
     let outcome = trackdyn::parallel::with_max_threads(1, || {
         run_variant(&args.dir, &variant.id, &stop, &tables, None)
-    })?;
+    })?
+    .persisted()?;
     for note in tables.take_notes() {
         eprintln!("warning: {note}");
     }

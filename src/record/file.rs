@@ -82,6 +82,32 @@ impl RecordingFile {
         Ok((self.path.clone(), summary))
     }
 
+    /// Finishes the recording, every byte of it written to the temporary
+    /// file, without making it durable and renaming it:
+    /// [`WrittenRecording::persist`] does those (on another thread, if the
+    /// caller has work to do meanwhile: the `fsync` waits for the disk,
+    /// 13-23 ms a recording on the 2-core machine's virtual disk).
+    pub fn finish_written(mut self) -> Result<(WrittenRecording, RecordingSummary), RecordError> {
+        let recorder = self.recorder.take().expect("not yet finished");
+        let written = recorder.finish().and_then(|(out, summary)| {
+            let file = out
+                .into_inner()
+                .map_err(|e| file_error(&self.path, e.into_error()))?;
+            Ok((file, summary))
+        });
+        let (file, summary) = written.inspect_err(|_| {
+            let _ = fs::remove_file(&self.temporary);
+        })?;
+        Ok((
+            WrittenRecording {
+                file,
+                temporary: self.temporary.clone(),
+                path: self.path.clone(),
+            },
+            summary,
+        ))
+    }
+
     /// Finishes a run that stopped early (see [`McapRecorder::finish_early`])
     /// and keeps it as [`Self::partial_path`]; the requested name is not created.
     pub fn finish_early(
@@ -115,6 +141,31 @@ impl Drop for RecordingFile {
                 }
             }
         }
+    }
+}
+
+/// A finished recording whole under its temporary name
+/// ([`RecordingFile::finish_written`]); dropped without
+/// [`Self::persist`], it stays there (`trackdyn recover` names it).
+pub struct WrittenRecording {
+    file: File,
+    temporary: PathBuf,
+    path: PathBuf,
+}
+
+impl WrittenRecording {
+    /// Makes the recording durable (`fsync`) and gives it its name, as
+    /// [`RecordingFile::finish`] does.
+    pub fn persist(self) -> Result<PathBuf, RecordError> {
+        let result = self
+            .file
+            .sync_all()
+            .and_then(|()| crate::output::persist(&self.temporary, &self.path));
+        if let Err(e) = result {
+            let _ = fs::remove_file(&self.temporary);
+            return Err(file_error(&self.path, e));
+        }
+        Ok(self.path)
     }
 }
 

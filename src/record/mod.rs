@@ -39,7 +39,7 @@ pub mod read;
 mod recorder;
 pub mod recover;
 
-pub use file::RecordingFile;
+pub use file::{RecordingFile, WrittenRecording};
 pub use recorder::{
     write_options, McapRecorder, RecordError, RecorderBuilder, RecordingSummary, Ros2StringTopic,
     Topic, DEFAULT_CHUNK_SIZE_BYTES, DEFAULT_ZSTD_LEVEL, ROS2_STRING_SCHEMA,

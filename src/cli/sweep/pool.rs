@@ -11,6 +11,46 @@ pub(super) struct Outcome {
     pub(super) wall_s: f64,
 }
 
+/// A variant's run as [`run_variant`] leaves it.
+pub(super) enum Ran {
+    /// Its outcome in `runs/<id>.json` (a failure, or nothing for a run
+    /// interrupted).
+    Done(Outcome),
+    /// Run to its end, its recording and summary written but not yet in
+    /// place: [`Written::persist`] finishes it.
+    Written(Written),
+}
+
+/// A run whose recording is written under its temporary name and whose
+/// summary is ready, to be made durable and put in place.
+pub(super) struct Written {
+    recording: trackdyn::record::WrittenRecording,
+    summary_path: PathBuf,
+    summary: Vec<u8>,
+    outcome: Outcome,
+}
+
+impl Written {
+    /// The recording made durable (`fsync`) and renamed, then the summary
+    /// written: a summary says `ok` only of a recording that is whole on
+    /// disk (`--resume` trusts it).
+    pub(super) fn persist(self) -> anyhow::Result<Outcome> {
+        self.recording.persist()?;
+        replace_file(&self.summary_path, &self.summary)?;
+        Ok(self.outcome)
+    }
+}
+
+impl Ran {
+    /// The outcome, a written run persisted here.
+    pub(super) fn persisted(self) -> anyhow::Result<Outcome> {
+        match self {
+            Ran::Done(o) => Ok(o),
+            Ran::Written(w) => w.persist(),
+        }
+    }
+}
+
 /// Runs the variants `todo` (indices into `ids`) on `jobs` threads, each
 /// run single-threaded, with a progress bar over runs, the contact tables
 /// from `tables`, each run from its check's prepared model if `kept` has it.
@@ -41,10 +81,23 @@ pub(super) fn run_pool(
     };
     let next = AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<(usize, anyhow::Result<Outcome>)>();
+    // The runs' recordings made durable and renamed, and their summaries
+    // written, on a thread of their own: a worker goes on to its next run
+    // instead of waiting for the disk's fsync (13-23 ms a run here).
+    let (written_tx, written_rx) = mpsc::sync_channel::<(usize, Written)>(2 * jobs.max(1));
     let mut first_error: Option<anyhow::Error> = None;
     std::thread::scope(|scope| {
+        let persisted = tx.clone();
+        scope.spawn(move || {
+            for (index, written) in written_rx {
+                if persisted.send((index, written.persist())).is_err() {
+                    break;
+                }
+            }
+        });
         for _ in 0..jobs.min(todo.len()).max(1) {
             let tx = tx.clone();
+            let written_tx = written_tx.clone();
             let next = &next;
             // Each run on its worker's thread alone (its recording written
             // inline, a table it computes searched there): `jobs` runs keep
@@ -75,14 +128,21 @@ pub(super) fn run_pool(
                             &format!("trackdyn panicked: {what}"),
                             0.0,
                         )
+                        .map(Ran::Done)
                     });
-                    if tx.send((index, result)).is_err() {
+                    let sent = match result {
+                        Ok(Ran::Written(written)) => written_tx.send((index, written)).is_ok(),
+                        Ok(Ran::Done(outcome)) => tx.send((index, Ok(outcome))).is_ok(),
+                        Err(e) => tx.send((index, Err(e))).is_ok(),
+                    };
+                    if !sent {
                         break;
                     }
                 })
             });
         }
         drop(tx);
+        drop(written_tx);
         for (index, result) in rx {
             let id = &ids[index];
             match result {
@@ -143,10 +203,12 @@ pub(super) fn record_failure(
     })
 }
 
-/// Runs one variant of the sweep in `dir` and writes `runs/<id>.mcap` and
-/// `runs/<id>.json` (status, summary and KPIs). A failed run is an outcome
-/// with its status; an interrupted one leaves nothing. `Err` only when the
-/// outcome cannot be written. The contact tables come from `tables`; the
+/// Runs one variant of the sweep in `dir`: a run to its end is
+/// [`Ran::Written`], its recording `runs/<id>.mcap` and its summary
+/// `runs/<id>.json` (status, summary and KPIs) put in place by
+/// [`Written::persist`]; a failed run is an outcome with its status written;
+/// an interrupted one leaves nothing. `Err` only when the outcome cannot be
+/// written. The contact tables come from `tables`; the
 /// model, its equilibrium solved, from `prepared` (the variant's check) if
 /// given, else it is built and prepared here.
 pub(super) fn run_variant(
@@ -155,7 +217,7 @@ pub(super) fn run_variant(
     stop: &AtomicBool,
     tables: &ContactTableCache,
     prepared: Option<Prepared>,
-) -> anyhow::Result<Outcome> {
+) -> anyhow::Result<Ran> {
     let scenario = dir.join("scenarios").join(format!("{id}.json"));
     let output = run_mcap_path(dir, id);
     let partial = RecordingFile::partial_path(&output);
@@ -164,7 +226,7 @@ pub(super) fn run_variant(
     }
     let start = Instant::now();
     let failed = |status: &str, message: String| {
-        record_failure(dir, id, status, &message, start.elapsed().as_secs_f64())
+        record_failure(dir, id, status, &message, start.elapsed().as_secs_f64()).map(Ran::Done)
     };
     let (loaded, mut setup, prepared) = match prepared {
         Some(p) => (p.loaded, p.setup, p.start),
@@ -216,10 +278,10 @@ pub(super) fn run_variant(
                 if let Ok((p, _)) = kept {
                     let _ = std::fs::remove_file(p);
                 }
-                return Ok(Outcome {
+                return Ok(Ran::Done(Outcome {
                     status: "interrupted".into(),
                     wall_s: wall,
-                });
+                }));
             }
             let where_ = match kept {
                 Ok((p, _)) => format!("; the recording so far is in {}", p.display()),
@@ -228,14 +290,22 @@ pub(super) fn run_variant(
             return failed(failure_kind(&e), format!("{e}{where_}"));
         }
     };
-    let (path, summary) = file.finish()?;
-    let kpis = std::mem::take(&mut *kpis.lock().expect("the tap does not panic"))
+    let (recording, summary) = file.finish_written()?;
+    let kpis = match std::mem::take(&mut *kpis.lock().expect("the tap does not panic"))
         .finish(Some(setup.system.vehicle.static_wheel_load_n()))
-        .with_context(|| format!("{}: KPIs", path.display()))?;
+    {
+        Ok(k) => k,
+        Err(e) => {
+            // The recording kept, as a run's is whatever its KPIs.
+            let path = recording.persist()?;
+            return Err(anyhow::Error::new(e).context(format!("{}: KPIs", path.display())));
+        }
+    };
     let rtf = stats.simulated_time_s / wall;
-    replace_file(
-        &run_json_path(dir, id),
-        &pretty(&json!({
+    Ok(Ran::Written(Written {
+        recording,
+        summary_path: run_json_path(dir, id),
+        summary: pretty(&json!({
             "id": id,
             "status": "ok",
             "simulated_time_s": stats.simulated_time_s,
@@ -249,9 +319,9 @@ pub(super) fn run_variant(
             "kpi_names": kpis.names(),
             "kpis": kpis.to_json(),
         })),
-    )?;
-    Ok(Outcome {
-        status: "ok".into(),
-        wall_s: wall + setup_time,
-    })
+        outcome: Outcome {
+            status: "ok".into(),
+            wall_s: wall + setup_time,
+        },
+    }))
 }
