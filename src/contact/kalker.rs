@@ -210,7 +210,10 @@ fn poisson_weights(nu: f64) -> [f64; 3] {
 }
 
 /// Kalker's `C11`, `C22`, `C23` for axis ratio `a/b` (rolling over lateral)
-/// and Poisson's ratio `ν ∈ [0, 0.5]`.
+/// and Poisson's ratio `ν ∈ [0, 0.5]`. Inlined always, so that a caller
+/// compiled for AVX (the creep forces of a patch) divides the four
+/// coefficients' terms four to a vector.
+#[inline(always)]
 pub fn creep_coefficients(
     ratio_a_over_b: f64,
     poisson_ratio: f64,
@@ -239,7 +242,9 @@ pub fn creep_coefficients(
     }
     // Row i holds g = 0.1 (i + 1); interpolate linearly between rows.
     let pos = 10.0 * g - 1.0;
-    let lower = (pos.floor() as usize).min(8);
+    // `pos ≥ 0` here (g ≥ 0.1), so truncation is `floor`: without SSE4.1
+    // `floor` is a call to a software routine (20 instructions a lookup).
+    let lower = (pos as usize).min(8);
     let c = interpolate(table, lower, pos - lower as f64, nu);
     Ok(CreepCoefficients {
         c11: c[0],
@@ -277,7 +282,7 @@ const BY_POISSON_A_GT_B: [[[f64; 4]; 3]; 10] = by_poisson(&TABLE_A_GT_B);
 /// Linear in `g` between rows `lower` and `lower + 1` (weight `t`), then the
 /// parabola in `1/C` through ν = 0, ¼, ½: per coefficient `1/C` is
 /// `0 + w₀/C(ν=0) + w₁/C(¼) + w₂/C(½)`, summed in that order.
-#[inline]
+#[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn interpolate(table: &[[[f64; 4]; 3]; 10], lower: usize, t: f64, nu: f64) -> [f64; 4] {
     let w = poisson_weights(nu);

@@ -456,6 +456,7 @@ impl ExactTable {
     /// `[Fx/(μN), Fy/(μN), Mz/(μN a), slip area fraction, power/((μp0)²a²/G)]`
     /// by interpolation; `None` outside the axis-ratio range (non-finite
     /// input included).
+    #[inline(always)]
     pub fn normalised(&self, c: SaturationCreepages, ratio_b_over_a: f64) -> Option<[f64; LANES]> {
         // Reduced to X ≥ 0, S ≥ 0, as the table holds them.
         let super::fastsim::SymmetryReduced {
@@ -555,19 +556,8 @@ impl ExactTable {
         };
         let (cp, sp) = (planar / m, spin / m);
         // sin θ is even in the θ axis's mirror, cos θ odd (ψ has none).
-        let mix = |pairs: &[(f64, f64)], axis: &AxisWeights| {
-            // All four terms, the padding's zero weights adding ±0 (see
-            // `corner_sums`).
-            (0..4).fold((0.0, 0.0), |(s, c), k| {
-                let i = axis.nodes[k];
-                (
-                    s + axis.weights[k] * pairs[i].0,
-                    c + axis.odd[k] * pairs[i].1,
-                )
-            })
-        };
-        let (st_nodes, ct_nodes) = mix(&self.theta_sin_cos, &a1);
-        let (sp_nodes, cp_nodes) = mix(&self.psi_sin_cos, &a2);
+        let (st_nodes, ct_nodes) = a1.mix(&self.theta_sin_cos);
+        let (sp_nodes, cp_nodes) = a2.mix(&self.psi_sin_cos);
         // Only where linear theory holds: saturating, the nodes depart from
         // it by about itself, and its interpolation error (0.5 % of it, the
         // θ spacing) would come back times M. The weight keeps that error
@@ -611,16 +601,33 @@ impl ExactTable {
             friction,
             shear_modulus_pa,
         );
-        let ok = |v: f64| v.is_finite() && v > 0.0;
-        if !(ok(a) && ok(b) && ok(n) && ok(mu) && ok(g)) {
+        if !all_positive_and_finite([a, b, n, mu, g]) {
             return Some(CreepForces::default());
         }
+        self.creep_forces_of_valid(a, b, b / a, n, mu, g, coefficients, creepages)
+    }
+
+    /// [`ExactTable::creep_forces`] of inputs already checked positive and
+    /// finite, `ratio_b_over_a` being `b / a`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn creep_forces_of_valid(
+        &self,
+        a: f64,
+        b: f64,
+        ratio_b_over_a: f64,
+        n: f64,
+        mu: f64,
+        g: f64,
+        coefficients: &CreepCoefficients,
+        creepages: &Creepages,
+    ) -> Option<CreepForces> {
         let c = SaturationCreepages::of(a, b, n, mu, g, coefficients, creepages);
         // The power's scale before the lookup, so that its divisions run
         // while the lookup does (the same operations as after it).
         let traction = mu * 3.0 * n / (2.0 * PI * a * b);
         let power_scale = traction * traction * a * a / g;
-        let v = self.normalised(c, b / a)?;
+        let v = self.normalised(c, ratio_b_over_a)?;
         let mu_n = mu * n;
         Some(CreepForces {
             longitudinal_force_n: mu_n * v[0],
@@ -653,6 +660,7 @@ struct CornerSums {
 /// starts at +0) and so does not change. With AVX the four lanes 0–3 of a
 /// node take one vector of each operation (the same roundings, lane by
 /// lane: no fused multiply–add); without, [`corner_sums_scalar`].
+#[inline(always)]
 fn corner_sums(nodes: &[Node], a1: &AxisWeights, a2: &AxisWeights, a3: &AxisWeights) -> CornerSums {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
@@ -706,6 +714,7 @@ fn corner_sums_scalar(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[allow(clippy::needless_range_loop)]
+#[inline]
 unsafe fn corner_sums_avx(
     nodes: &[Node],
     a1: &AxisWeights,
@@ -773,6 +782,16 @@ unsafe fn corner_sums_avx(
     out
 }
 
+/// The node at or below coordinate `c` (in `[0, count − 1]`, as the lookup
+/// clamps it), `c as usize`: through `i32`, whose conversion takes ten
+/// instructions where `usize`'s takes eighteen (it handles values beyond
+/// `i64`'s range); the same index for every `c` in the axis's range (and 0
+/// for NaN, as `as usize` gives).
+#[inline(always)]
+fn node_below(c: f64) -> usize {
+    c as i32 as usize
+}
+
 /// The nodes and weights of one axis of the lookup at coordinate `c`
 /// (in node units, within `[0, count − 1]`): four terms (two along a linear
 /// axis), in the order of their nodes; where a cubic axis's end leaves
@@ -788,9 +807,25 @@ struct AxisWeights {
 }
 
 impl AxisWeights {
+    /// The interpolation over this axis of `(sin, cos)` pairs held at its
+    /// nodes, the sines by the weights, the cosines by the odd weights: all
+    /// four terms, the padding's zero weights adding ±0 (see
+    /// [`corner_sums`]), each sum from +0 in the terms' order.
+    #[inline(always)]
+    fn mix<const N: usize>(&self, pairs: &[(f64, f64); N]) -> (f64, f64) {
+        let (mut s, mut c) = (0.0, 0.0);
+        for k in 0..4 {
+            let (sin, cos) = pairs[self.nodes[k]];
+            s += self.weights[k] * sin;
+            c += self.odd[k] * cos;
+        }
+        (s, c)
+    }
+
     /// Linear between the two nodes about `c` (terms 2 and 3 unused).
+    #[inline(always)]
     fn linear(c: f64, count: usize) -> Self {
-        let i = (c as usize).min(count - 2);
+        let i = node_below(c).min(count - 2);
         let f = c - i as f64;
         let weights = [1.0 - f, f, 0.0, 0.0];
         Self {
@@ -807,8 +842,9 @@ impl AxisWeights {
     /// lookup stays C¹ where the longitudinal creepage crosses zero, the
     /// lanes odd in that mirror taking the ghost's weight negated); else the
     /// linear extrapolation of the last two nodes (`2 p₀ − p₁`).
+    #[inline(always)]
     fn catmull_rom(c: f64, count: usize, mirror: bool) -> Self {
-        let i = (c as usize).min(count - 2);
+        let i = node_below(c).min(count - 2);
         let t = c - i as f64;
         let (t2, t3) = (t * t, t * t * t);
         let w = [
@@ -861,6 +897,20 @@ impl AxisWeights {
     }
 }
 
+/// Whether every one of `values` is finite and > 0 (`v.is_finite() && v >
+/// 0.0` of each): `v − v` is 0 for a finite `v` and NaN for an infinite or
+/// NaN one, so the sum of the five is 0 only when all are finite. Written so
+/// because the compiler turns `is_finite() && > 0` into about eighteen
+/// integer instructions a value (90 for the five, checked twice a lookup);
+/// this is 33.
+#[inline(always)]
+// `v − v` on purpose (above): 0 or NaN, never folded away for floats.
+#[allow(clippy::eq_op)]
+fn all_positive_and_finite(values: [f64; 5]) -> bool {
+    let finite = values.iter().fold(0.0, |s, v| s + (v - v)) == 0.0;
+    values.iter().fold(finite, |all, &v| all & (v > 0.0))
+}
+
 /// Creep forces on the wheel of a Hertzian patch of steel by exact theory:
 /// from the shipped table inside its axis ratios, and beyond them the table
 /// at the nearest tabulated ratio carried on by FASTSIM's change from that
@@ -879,6 +929,7 @@ impl AxisWeights {
 /// out; at small creepage both FASTSIM terms are linear theory, so the
 /// result is linear theory at any ratio.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 pub fn creep_forces_of_steel(
     semi_axis_a_m: f64,
     semi_axis_b_m: f64,
@@ -900,11 +951,13 @@ pub fn creep_forces_of_steel(
         friction,
         material.shear_modulus_pa,
     );
+    if !all_positive_and_finite([a, b, n, mu, g]) {
+        return Some(CreepForces::default());
+    }
     let ratio = b / a;
     let edge = ratio.clamp(1.0 / RATIO_MAX, RATIO_MAX);
-    let ok = |v: f64| v.is_finite() && v > 0.0;
-    if !(ok(a) && ok(b) && ok(n) && ok(mu) && ok(g)) || edge == ratio {
-        return table.creep_forces(a, b, n, mu, g, coefficients, creepages);
+    if edge == ratio {
+        return table.creep_forces_of_valid(a, b, ratio, n, mu, g, coefficients, creepages);
     }
     // The ellipse of the edge ratio with the same c² (so the same p0).
     let c2 = a * b;

@@ -105,7 +105,49 @@ impl TangentialModel {
 /// ratio, the flexibilities, then FASTSIM, from `table` when given (see
 /// [`TangentialModel::new_table`]) or directly. This is the per-contact call
 /// of a time step; it allocates nothing.
+///
+/// On a CPU with AVX the whole call (Kalker's coefficients, the exact
+/// table's lookup) is compiled for AVX: the same operations in the same
+/// order, so the same results to the bit (no operation is fused or
+/// reordered; what AVX changes is the instructions' encoding and that
+/// independent divisions run four to a vector), test
+/// `creep_forces_with_avx_are_those_without_to_the_bit`.
 pub fn creep_forces_of_patch(
+    patch: &HertzPatch,
+    material: &CombinedMaterial,
+    creepages: &Creepages,
+    model: &TangentialModel,
+    table: Option<&mut FastsimTable>,
+) -> Result<(CreepForces, CreepCoefficients), KalkerError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just above).
+        return unsafe { creep_forces_of_patch_avx(patch, material, creepages, model, table) };
+    }
+    creep_forces_of_patch_body(patch, material, creepages, model, table)
+}
+
+/// [`creep_forces_of_patch`] compiled for AVX.
+///
+/// # Safety
+///
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn creep_forces_of_patch_avx(
+    patch: &HertzPatch,
+    material: &CombinedMaterial,
+    creepages: &Creepages,
+    model: &TangentialModel,
+    table: Option<&mut FastsimTable>,
+) -> Result<(CreepForces, CreepCoefficients), KalkerError> {
+    creep_forces_of_patch_body(patch, material, creepages, model, table)
+}
+
+/// The body of [`creep_forces_of_patch`], inlined into each of its two
+/// compilations.
+#[inline(always)]
+fn creep_forces_of_patch_body(
     patch: &HertzPatch,
     material: &CombinedMaterial,
     creepages: &Creepages,
@@ -284,5 +326,96 @@ mod tests {
         // a fraction of a per cent of μN (fastsim_table's tests); the swap
         // must cost well under the exact table's 2 % target.
         assert!(worst < 0.005, "{worst}");
+    }
+
+    /// The per-contact call compiled for AVX (what a run on an AVX CPU
+    /// takes) gives what its body compiled without AVX gives, to the bit:
+    /// every evaluation, Kalker's coefficients and the forces, over patches
+    /// inside and beyond the exact table's axis ratios and creepages of
+    /// both signs from well inside adhesion to full slip, and the
+    /// degenerate inputs (no load, zero creepage).
+    #[test]
+    fn creep_forces_with_avx_are_those_without_to_the_bit() {
+        let material = CombinedMaterial::steel();
+        let mut seed = 41u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let base = TangentialModel {
+            friction: 0.4,
+            bound: TractionBound::Parabolic,
+            flexibility: FlexibilityModel::Kalker,
+            grid: FastsimGrid::strips(16, 16),
+            evaluation: FastsimEvaluation::ExactTable,
+        };
+        let models = [
+            base,
+            TangentialModel {
+                evaluation: FastsimEvaluation::ExactTableOverFastsimTable,
+                ..base
+            },
+            TangentialModel {
+                evaluation: FastsimEvaluation::Table,
+                ..base
+            },
+            TangentialModel {
+                evaluation: FastsimEvaluation::Direct,
+                flexibility: FlexibilityModel::Blended,
+                ..base
+            },
+        ];
+        let mut tables: Vec<_> = models.iter().map(|m| m.new_table()).collect();
+        let bits = |r: Result<(CreepForces, CreepCoefficients), KalkerError>| {
+            r.map(|(f, k)| {
+                (
+                    [
+                        f.longitudinal_force_n,
+                        f.lateral_force_n,
+                        f.spin_moment_nm,
+                        f.slip_area_fraction,
+                        f.frictional_power_per_speed_n,
+                    ]
+                    .map(f64::to_bits),
+                    [k.c11, k.c22, k.c23, k.c33].map(f64::to_bits),
+                )
+            })
+        };
+        let mut compared = 0;
+        for k in 0..3000 {
+            // Curvatures across the rolling direction from a near-conformal
+            // patch's to a flange root's: b/a from about 8 to 0.02.
+            let curvature_b = (0.05f64.ln() + next() * (500.0f64 / 0.05).ln()).exp();
+            let geometry = crate::contact::hertz::HertzGeometry::new(
+                1.0 / 0.46,
+                curvature_b,
+                material.contact_modulus_pa,
+            )
+            .unwrap();
+            let mut patch = geometry.patch_from_force(1e3 + 1.2e5 * next()).unwrap();
+            if k % 100 == 0 {
+                patch.normal_force_n = 0.0;
+            }
+            let scale = (1e-6f64.ln() + next() * 1e4f64.ln()).exp();
+            let creep = if k % 50 == 1 {
+                Creepages::default()
+            } else {
+                Creepages {
+                    longitudinal: scale * (2.0 * next() - 1.0),
+                    lateral: scale * (2.0 * next() - 1.0),
+                    spin_1_per_m: 300.0 * scale * (2.0 * next() - 1.0),
+                }
+            };
+            for (model, table) in models.iter().zip(tables.iter_mut()) {
+                let with = creep_forces_of_patch(&patch, &material, &creep, model, table.as_mut());
+                let without =
+                    creep_forces_of_patch_body(&patch, &material, &creep, model, table.as_mut());
+                assert_eq!(bits(with), bits(without), "{patch:?} {creep:?} {model:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 10_000, "{compared}");
     }
 }

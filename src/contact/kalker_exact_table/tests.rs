@@ -822,3 +822,37 @@ impl ReferenceAxis {
         out
     }
 }
+
+/// The five inputs' check is `is_finite() && > 0` of each, for every kind
+/// of value (zeros of both signs, subnormals, the largest, infinities, NaN)
+/// in every place.
+#[test]
+fn the_inputs_check_is_positive_and_finite_of_each() {
+    let values = [
+        0.0,
+        -0.0,
+        f64::MIN_POSITIVE / 4.0,
+        -f64::MIN_POSITIVE,
+        1.0,
+        -2.5,
+        f64::MAX,
+        f64::MIN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+    ];
+    let plain = |v: f64| v.is_finite() && v > 0.0;
+    for place in 0..5 {
+        for &bad in &values {
+            for &rest in &[1.0, f64::MAX, f64::MIN_POSITIVE / 4.0] {
+                let mut v = [rest; 5];
+                v[place] = bad;
+                assert_eq!(
+                    all_positive_and_finite(v),
+                    v.iter().all(|&x| plain(x)),
+                    "{v:?}"
+                );
+            }
+        }
+    }
+}
