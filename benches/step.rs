@@ -33,7 +33,11 @@ fn benches(c: &mut Criterion) {
     }
     let t_s = STEPS_BEFORE as f64 * dt;
     let nv = system.vehicle.dof_count();
-    let track: &DiscreteTrackModel = system.track_as().expect("a discrete track");
+    // A copy of the track for the floor (the step borrows the system).
+    let mut track: DiscreteTrackModel = system
+        .track_as::<DiscreteTrackModel>()
+        .expect("a discrete track")
+        .clone();
     let mut out =
         vec![0.0; track.lateral_offset() + track.lateral.as_ref().map_or(0, |l| l.dof_count())];
 
@@ -41,8 +45,13 @@ fn benches(c: &mut Criterion) {
     g.sample_size(30);
     g.warm_up_time(std::time::Duration::from_secs(1));
     g.measurement_time(std::time::Duration::from_secs(3));
+    // The product the step runs (sleeper by sleeper, four at a time) and
+    // the same sums row by row over the sparse matrices.
     g.bench_function("floor_k_u_plus_c_v", |b| {
         b.iter(|| track.restoring_force(&state.x[nv..], &state.v[nv..], &mut out))
+    });
+    g.bench_function("floor_k_u_plus_c_v_by_rows", |b| {
+        b.iter(|| track.restoring_force_by_rows(&state.x[nv..], &state.v[nv..], &mut out))
     });
     g.bench_function("step", |b| {
         b.iter_batched_ref(

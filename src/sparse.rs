@@ -2,6 +2,9 @@
 
 use std::collections::BTreeMap;
 
+mod cells;
+pub use cells::{CellLayout, CellPair};
+
 /// Accumulates matrix entries; repeated positions are summed.
 #[derive(Debug, Clone, Default)]
 pub struct TripletBuilder {

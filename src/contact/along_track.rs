@@ -25,6 +25,7 @@
 //! nodes, so the set-up computes each distinct side once, the sides in
 //! parallel threads.
 
+use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
@@ -401,7 +402,12 @@ const MIN_CONFORMITY: f64 = 0.05;
 /// heads side by side; a head that changes its shape (a switch rail growing
 /// wider and higher) blends its shapes. Where one station has no surface
 /// the other's holds, lowered by its weight of [`ABSENT_HEAD_DROP_M`].
-#[derive(Debug, Clone, Copy)]
+///
+/// A search evaluates the head at nearby wheel points one after the other:
+/// each profile's interval is found by walking from the previous
+/// evaluation's ([`Profile::height_m_walking`]), the same interval and so
+/// the same values, bit for bit, as looking it up afresh.
+#[derive(Debug, Clone)]
 pub struct BlendedHead<'a> {
     geometry: &'a ContactGeometry,
     pieces: [Option<&'a RailPiece>; 2],
@@ -410,6 +416,25 @@ pub struct BlendedHead<'a> {
     pose: RolledPose,
     lateral_offset_m: f64,
     vertical_offset_m: f64,
+    /// The walks' places: the wheel's profile, then the two stations'
+    /// heads' ([`Profile::height_m_walking`]'s cursor).
+    cursors: [Cell<usize>; 3],
+}
+
+/// [`Profile::height_m_walking`] with its cursor in a [`Cell`].
+fn height_walking(profile: &Profile, u_m: f64, cursor: &Cell<usize>) -> Option<f64> {
+    let mut c = cursor.get();
+    let z = profile.height_m_walking(u_m, &mut c);
+    cursor.set(c);
+    z
+}
+
+/// [`Profile::shape_at_walking`] with its cursor in a [`Cell`].
+fn shape_walking(profile: &Profile, u_m: f64, cursor: &Cell<usize>) -> Option<[f64; 3]> {
+    let mut c = cursor.get();
+    let shape = profile.shape_at_walking(u_m, &mut c);
+    cursor.set(c);
+    shape
 }
 
 impl<'a> BlendedHead<'a> {
@@ -442,13 +467,16 @@ impl<'a> BlendedHead<'a> {
             pose: *pose,
             lateral_offset_m,
             vertical_offset_m,
+            cursors: std::array::from_fn(|_| Cell::new(usize::MAX)),
         })
     }
 
     /// The blended head's height above its offset at profile coordinate `ur`
     /// and the weights of the stations that have a surface there.
     fn height(&self, ur: f64) -> Option<(f64, [f64; 2])> {
-        let z = |k: usize| self.pieces[k].and_then(|p| p.profile.height_m(ur));
+        let z = |k: usize| {
+            self.pieces[k].and_then(|p| height_walking(&p.profile, ur, &self.cursors[1 + k]))
+        };
         let w = self.w;
         match (z(0), z(1)) {
             (Some(a), Some(b)) => Some(((1.0 - w) * a + w * b, [1.0 - w, w])),
@@ -462,10 +490,25 @@ impl<'a> BlendedHead<'a> {
     /// the head, its vertical gap over it, the head's height there and the
     /// stations' weights.
     fn at(&self, u: f64) -> Option<(f64, f64, f64, f64, [f64; 2])> {
-        let (y, z) = self.geometry.wheel_point_rolled(self.side, &self.pose, u)?;
+        // `ContactGeometry::wheel_point_rolled`, its wheel height walked.
+        let zw = height_walking(self.geometry.wheel(), u, &self.cursors[0])?;
+        let (y, z) = self
+            .geometry
+            .wheel_point_of_height(self.side, &self.pose, u, zw);
         let ur = self.side.sign() * y - self.lateral_offset_m;
         let (zr, weights) = self.height(ur)?;
         Some((y, ur, z - zr - self.vertical_offset_m, zr, weights))
+    }
+
+    /// Slope angle and curvature of station `k`'s head `p` at `ur`
+    /// ([`Profile::slope_rad`], [`Profile::curvature_per_m`]), its interval
+    /// walked.
+    fn rail_shape(&self, k: usize, p: &RailPiece, ur: f64) -> [f64; 2] {
+        match shape_walking(&p.profile, ur, &self.cursors[1 + k]) {
+            Some([_, slope, curvature]) => [slope, curvature],
+            // Off the profile: its end interval, as the lookups clamp.
+            None => [p.profile.slope_rad(ur), p.profile.curvature_per_m(ur)],
+        }
     }
 
     /// Vertical gap of wheel profile point `u` over the head [m]; `None`
@@ -481,20 +524,20 @@ impl<'a> BlendedHead<'a> {
     pub fn strip_at(&self, u: f64) -> Option<HeadStrip> {
         let (y, ur, gap, zr, weights) = self.at(u)?;
         let mut slope = 0.0;
-        for (p, weight) in self.pieces.iter().zip(weights) {
-            if let (Some(p), true) = (p, weight > 0.0) {
-                slope += weight * p.profile.slope_rad(ur);
+        for (k, weight) in weights.into_iter().enumerate() {
+            if let (Some(p), true) = (self.pieces[k], weight > 0.0) {
+                slope += weight * self.rail_shape(k, p, ur)[0];
             }
         }
-        let wheel = self.geometry.wheel();
-        let r = self.geometry.dimensions().nominal_rolling_radius_m - wheel.height_m(u)?;
+        let [zw, wheel_slope, _] = shape_walking(self.geometry.wheel(), u, &self.cursors[0])?;
+        let r = self.geometry.dimensions().nominal_rolling_radius_m - zw;
         Some(HeadStrip {
             track_y_m: y,
             rail_y_m: ur,
             rail_z_m: zr,
             vertical_gap_m: gap,
             contact_angle_rad: slope,
-            wheel_rolling_curvature_per_m: wheel.slope_rad(u).cos() / r,
+            wheel_rolling_curvature_per_m: wheel_slope.cos() / r,
         })
     }
 
@@ -503,21 +546,27 @@ impl<'a> BlendedHead<'a> {
     pub fn point(&self, u: f64) -> Option<ContactPoint> {
         let (y, ur, gap, _, weights) = self.at(u)?;
         let (mut slope, mut curvature) = (0.0, 0.0);
-        for (p, weight) in self.pieces.iter().zip(weights) {
-            if let (Some(p), true) = (p, weight > 0.0) {
-                slope += weight * p.profile.slope_rad(ur);
-                curvature += weight * p.profile.curvature_per_m(ur);
+        for (k, weight) in weights.into_iter().enumerate() {
+            if let (Some(p), true) = (self.pieces[k], weight > 0.0) {
+                let [s, c] = self.rail_shape(k, p, ur);
+                slope += weight * s;
+                curvature += weight * c;
             }
         }
-        let wheel = self.geometry.wheel();
-        let r = self.geometry.dimensions().nominal_rolling_radius_m - wheel.height_m(u)?;
-        let rolling = wheel.slope_rad(u).cos() / r;
-        let wheel_lateral = wheel.curvature_per_m(u);
+        let [zw, wheel_slope, wheel_lateral] =
+            shape_walking(self.geometry.wheel(), u, &self.cursors[0])?;
+        let r = self.geometry.dimensions().nominal_rolling_radius_m - zw;
+        let rolling = wheel_slope.cos() / r;
         // The lateral curvature sum across the patch: from the gap's second
         // difference over the patch's half-width (projected on the wheel's
         // axis), floored where Hertz stops holding (see the constants).
         let d = 0.5 * PATCH_HALF_WIDTH_M * slope.cos();
-        let g = |k: f64| self.gap_m(u + k * d);
+        // Millimetres apart, tens of the profiles' points: looked up
+        // afresh, not walked (the same values either way).
+        let g = |k: f64| {
+            self.cursors.iter().for_each(|c| c.set(usize::MAX));
+            self.gap_m(u + k * d)
+        };
         let across = match (g(-2.0), g(-1.0), g(1.0), g(2.0)) {
             // The least-squares parabola through five points.
             (Some(g2l), Some(g1l), Some(g1r), Some(g2r)) => {
@@ -648,7 +697,7 @@ impl RailsAlongTrack {
         let ids = [&sa.rail_ids[si], &sb.rail_ids[si]];
         let piece_of = |k: usize, id: RailId| ids[k].iter().position(|&x| x == id);
         let rolled = RolledPose::of(relative);
-        let mut heads: [Option<BlendedHead>; MAX_BLENDED_POINTS] = [None; MAX_BLENDED_POINTS];
+        let mut heads: [Option<BlendedHead>; MAX_BLENDED_POINTS] = std::array::from_fn(|_| None);
         let mut n = 0;
         for (slot, list) in seeds.iter().enumerate() {
             for seed in *list {
@@ -699,7 +748,7 @@ impl RailsAlongTrack {
         let mut kept = 0;
         for k in 0..n {
             let q = out[k];
-            let Some(point) = heads[k].and_then(|h| h.point(q.point.wheel_y_m)) else {
+            let Some(point) = heads[k].as_ref().and_then(|h| h.point(q.point.wheel_y_m)) else {
                 continue;
             };
             let rail_piece = q.pieces[0].or(q.pieces[1]).unwrap_or(0);

@@ -59,7 +59,7 @@
 use std::any::Any;
 
 use crate::contact::geometry::Side;
-use crate::sparse::{Csc, SymmetricPair, TripletBuilder};
+use crate::sparse::{CellLayout, CellPair, Csc, SymmetricPair, TripletBuilder};
 use crate::track::discrete::{DiscreteTrack, SpringDamper, DOFS_PER_SLEEPER, LEFT, RIGHT};
 use crate::track::lateral::{LateralTrack, LATERAL_DOFS_PER_SLEEPER};
 use crate::vehicle::GRAVITY_M_S2;
@@ -127,6 +127,9 @@ pub struct DiscreteTrackModel {
     stiffness: Csc,
     /// The same with the damping, for the step's restoring force.
     restoring: SymmetricPair,
+    /// `restoring` sleeper by sleeper ([`CellPair`]: the same sums, four
+    /// sleepers at a time), when its pattern is the same at every sleeper.
+    restoring_cells: Option<CellPair>,
     /// Gravity on the track masses [N].
     track_gravity_n: Vec<f64>,
     /// Labels of the sleepers, by sleeper (empty on plain track).
@@ -204,11 +207,14 @@ impl DiscreteTrackModel {
                 track_gravity_n[d] = -mass[d] * GRAVITY_M_S2;
             }
         }
+        let restoring = SymmetricPair::new(&stiffness, &damping);
         Self {
+            // Before `track` and `lateral` move into the struct.
+            restoring_cells: CellPair::new(&restoring, &cell_layout(&track, lateral.as_ref())),
             track,
             lateral,
             mass,
-            restoring: SymmetricPair::new(&stiffness, &damping),
+            restoring,
             rails: ImplicitRails::new(nt),
             stiffness,
             track_gravity_n,
@@ -251,7 +257,16 @@ impl DiscreteTrackModel {
     /// The linear track's restoring force `K u + C u̇` at `x`, `v` (track
     /// numbering) into `out`: one pass over both matrices, the floor of a
     /// time step's cost (`cargo bench --bench step`).
-    pub fn restoring_force(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
+    pub fn restoring_force(&mut self, x: &[f64], v: &[f64], out: &mut [f64]) {
+        match &mut self.restoring_cells {
+            Some(cells) => cells.mul_add(x, v, out),
+            None => self.restoring.mul_add(x, v, out),
+        }
+    }
+
+    /// [`Self::restoring_force`] row by row over the sparse matrices (the
+    /// same bits; the fallback of a track whose sleepers differ in pattern).
+    pub fn restoring_force_by_rows(&self, x: &[f64], v: &[f64], out: &mut [f64]) {
         self.restoring.mul_add(x, v, out);
     }
 
@@ -271,6 +286,20 @@ impl DiscreteTrackModel {
     /// Rail DOF weights of `rail` at `s_m`; `None` off the track model.
     pub fn weights(&self, rail: usize, s_m: f64) -> Option<RailWeights> {
         weights_of(&self.track, self.lateral.as_ref(), rail, s_m)
+    }
+}
+
+/// The track's DOFs sleeper by sleeper: the vertical track's six a sleeper,
+/// then the lateral track's seven.
+fn cell_layout(track: &DiscreteTrack, lateral: Option<&LateralTrack>) -> CellLayout {
+    let nt_v = track.dof_count();
+    let mut groups = vec![(0, DOFS_PER_SLEEPER)];
+    if lateral.is_some() {
+        groups.push((nt_v, LATERAL_DOFS_PER_SLEEPER));
+    }
+    CellLayout {
+        cells: track.sleeper_count(),
+        groups,
     }
 }
 

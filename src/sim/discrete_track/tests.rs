@@ -106,3 +106,32 @@ fn the_static_solve_sees_the_voided_sleepers_lateral_dof_as_nonlinear() {
     let diagonal = model.linear_stiffness().unwrap().diagonal();
     assert!((diagonal[y] - 2.0 * PAD_Y_N_PER_M).abs() < 1e-6 * PAD_Y_N_PER_M);
 }
+
+/// The restoring force sleeper by sleeper ([`CellPair`], the step's) is
+/// the row-by-row product's bit for bit, on a track whose sleepers differ
+/// in pattern (the voided sleeper's lateral ballast is outside the
+/// matrices), with displacements and velocities of both signs and zeros.
+#[test]
+fn the_restoring_force_by_sleepers_is_the_row_products_bit_for_bit() {
+    let mut model = voided_track();
+    assert!(model.restoring_cells.is_some(), "the track's layout fits");
+    let n = model.dof_count();
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for trial in 0..20 {
+        let mut x: Vec<f64> = (0..n).map(|_| 1e-3 * rnd()).collect();
+        let v: Vec<f64> = (0..n).map(|_| 0.1 * rnd()).collect();
+        x[trial] = 0.0;
+        x[n - 1 - trial] = -0.0;
+        let (mut rows, mut cells) = (vec![0.0; n], vec![f64::NAN; n]);
+        model.restoring_force_by_rows(&x, &v, &mut rows);
+        model.restoring_force(&x, &v, &mut cells);
+        let bits = |q: &[f64]| q.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&cells), bits(&rows), "trial {trial}");
+    }
+}
