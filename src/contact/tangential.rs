@@ -337,13 +337,8 @@ mod tests {
     #[test]
     fn creep_forces_with_avx_are_those_without_to_the_bit() {
         let material = CombinedMaterial::steel();
-        let mut seed = 41u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::random::SplitMix64::new(41);
+        let mut next = || random.next_f64();
         let base = TangentialModel {
             friction: 0.4,
             bound: TractionBound::Parabolic,

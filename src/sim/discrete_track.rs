@@ -127,7 +127,7 @@ pub struct DiscreteTrackModel {
     stiffness: Csc,
     /// The same with the damping, for the step's restoring force.
     restoring: SymmetricPair,
-    /// `restoring` sleeper by sleeper ([`CellPair`]: the same sums, four
+    /// `restoring` sleeper by sleeper ([`CellPair`]: the same sums, eight
     /// sleepers at a time), when its pattern is the same at every sleeper.
     restoring_cells: Option<CellPair>,
     /// Gravity on the track masses [N].

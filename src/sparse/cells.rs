@@ -1,6 +1,6 @@
 //! `y = A x + B z` for matrices whose DOFs come in cells (a track's DOFs
 //! sleeper by sleeper), as a few dense diagonals of cells: the same sums as
-//! [`SymmetricPair::mul_add`], bit for bit, four rows at a time.
+//! [`SymmetricPair::mul_add`], bit for bit, [`LANES`] rows at a time.
 //!
 //! The DOFs form groups; group `g` numbers its DOFs `offset_g + width_g i +
 //! c` for cell `i` and place `c` in the cell (a discrete track: six vertical
@@ -12,7 +12,8 @@
 //! two contiguous arrays along the cells: the matrices' values of the term
 //! at each cell, and `x`'s values of the column's role, gathered once per
 //! call into one array per role (`x` transposed, cell-major to role-major).
-//! Four cells at a time make four independent sums in one vector register.
+//! [`LANES`] cells at a time make as many independent sums in two AVX
+//! registers.
 //!
 //! **The same bits.** Row `i`'s sum is accumulated from `+0.0` over its
 //! terms in column order (the terms sorted by group, `δ`, place: that is
@@ -314,13 +315,8 @@ mod tests {
                 w0 * cells + w1 * i + c
             }
         };
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut random = crate::random::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+        let mut rnd = || random.next_f64() - 0.5;
         let mut ka = TripletBuilder::new(n);
         let mut kb = TripletBuilder::new(n);
         for i in 0..cells {

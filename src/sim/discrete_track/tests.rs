@@ -116,13 +116,8 @@ fn the_restoring_force_by_sleepers_is_the_row_products_bit_for_bit() {
     let mut model = voided_track();
     assert!(model.restoring_cells.is_some(), "the track's layout fits");
     let n = model.dof_count();
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut rnd = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut random = crate::random::SplitMix64::new(0x2545_f491_4f6c_dd1d);
+    let mut rnd = || random.next_f64() - 0.5;
     for trial in 0..20 {
         let mut x: Vec<f64> = (0..n).map(|_| 1e-3 * rnd()).collect();
         let v: Vec<f64> = (0..n).map(|_| 0.1 * rnd()).collect();
