@@ -29,8 +29,9 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
-    ContactGeometry, ContactPoint, ContactTable, RailPiece, RailPieceKind, RailSide, RolledPose,
-    Side, TableGrid, TableSide, WheelsetDimensions, WheelsetPose,
+    gap_minimum, height_derivatives, ContactGeometry, ContactPoint, ContactTable, RailPiece,
+    RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions,
+    WheelsetPose,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -517,6 +518,54 @@ impl<'a> BlendedHead<'a> {
         self.at(u).map(|x| x.2)
     }
 
+    /// The gap at wheel profile point `u` ([`Self::gap_m`], the same bits)
+    /// and its first two derivatives along the wheel, of the profiles'
+    /// fitted shapes (their tangents and curvatures fitted over ±1 mm,
+    /// [`Profile::shape_at`]), the blended head's the stations' blended as
+    /// its heights are: [`ContactGeometry::gap_derivatives`] of plain track
+    /// on the blended head. A zero of this `dg/du` is where the wheel's and
+    /// the blended head's fitted tangents are parallel, the contact
+    /// condition at the resolution the profiles are given at (0.1 mm
+    /// points). The cubic interpolant's own gap is no guide there: between
+    /// the points its slope ripples, and where the gap is flat (a tread on
+    /// a crown of nearly its radius) that makes twin minima some 20 µm
+    /// apart, the interpolant's minimum jumping from one to the other as
+    /// the pose moves, and with it the patch's curvatures and so its force.
+    pub fn gap_derivatives(&self, u: f64) -> Option<[f64; 3]> {
+        let [zw, slope_w, kappa_w] = shape_walking(self.geometry.wheel(), u, &self.cursors[0])?;
+        let (y, z) = self
+            .geometry
+            .wheel_point_of_height(self.side, &self.pose, u, zw);
+        let s = self.side.sign();
+        let ur = s * y - self.lateral_offset_m;
+        let shape = |k: usize| {
+            self.pieces[k].and_then(|p| {
+                let [zr, slope, kappa] = shape_walking(&p.profile, ur, &self.cursors[1 + k])?;
+                let (dz, ddz) = height_derivatives(slope, kappa);
+                Some([zr, dz, ddz])
+            })
+        };
+        let w = self.w;
+        // As `height`: the stations' heights blended, or one station's
+        // lowered by the other's weight of the drop (its derivatives its own).
+        let [zr, dzr, ddzr] = match (shape(0), shape(1)) {
+            (Some(a), Some(b)) => std::array::from_fn(|i| (1.0 - w) * a[i] + w * b[i]),
+            (Some(a), None) => [a[0] - w * ABSENT_HEAD_DROP_M, a[1], a[2]],
+            (None, Some(b)) => [b[0] - (1.0 - w) * ABSENT_HEAD_DROP_M, b[1], b[2]],
+            (None, None) => return None,
+        };
+        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
+        let (sp, cp) = (self.pose.sin_roll, self.pose.cos_roll);
+        let dur = s * (cp * s - sp * dzw);
+        let ddur = -s * sp * ddzw;
+        let dz = sp * s + cp * dzw;
+        Some([
+            z - zr - self.vertical_offset_m,
+            dz - dzr * dur,
+            cp * ddzw - ddzr * dur * dur - dzr * ddur,
+        ])
+    }
+
     /// What a strip of a non-Hertzian patch needs at wheel profile point
     /// `u`: where it lies on the head, its gap, its contact angle and the
     /// wheel's curvature along the rolling direction (without the lateral
@@ -645,15 +694,14 @@ pub struct BlendedPoint {
 const SAME_BASIN_RIDGE_M: f64 = 1.0e-7;
 
 /// Two minima of the same head closer than this on the wheel are one
-/// contact point, the deeper [m]. The profiles' cubic interpolation with
-/// fitted slopes ripples by some 1e-8 m at their 0.1 mm point spacing,
-/// which where the gap is flat (a flange lying almost parallel to a gauge
-/// face, a tread on a crown of nearly its radius) makes twin minima a
-/// tenth of a millimetre apart; counted as two, each would take about half
-/// the overlap and the force would drop by some 30 % where they part. A
-/// real second contact on one head (the two lobes of a nearly conformal
-/// tread contact) lies several millimetres away; a contact patch is
-/// millimetres wide.
+/// contact point, the deeper [m]. The search's minima are those of the
+/// profiles' fitted shapes ([`BlendedHead::gap_derivatives`]), which have
+/// no twins at the 0.1 mm point spacing the interpolant's ripple makes; a
+/// guard all the same: counted as two, each would take about half the
+/// overlap and the force would drop by some 30 % where they part. A real
+/// second contact on one head (the two lobes of a nearly conformal tread
+/// contact) lies several millimetres away; a contact patch is millimetres
+/// wide.
 const SAME_POINT_DISTANCE_M: f64 = 1.0e-3;
 
 /// Samples of the gap between two seeds when deciding whether they share a
@@ -669,8 +717,10 @@ impl RailsAlongTrack {
     /// one station): each seed (the table points of the two stations,
     /// `seeds[0]` of `a`, `seeds[1]` of `b`) is moved along the wheel to the
     /// nearest minimum of the gap over its head blended between the
-    /// stations ([`BlendedHead`]); seeds that reach the same minimum give
-    /// one point. The rails are undisplaced in `relative` (the pose relative
+    /// stations ([`BlendedHead`]), where the wheel's and the head's fitted
+    /// tangents are parallel ([`BlendedHead::gap_derivatives`],
+    /// [`gap_minimum`], the search of plain track); seeds that reach the
+    /// same minimum give one point. The rails are undisplaced in `relative` (the pose relative
     /// to the rail); `rail_lateral_m` is added to the points' track
     /// positions. Continuous in `w` and in the pose: a head that one station
     /// lacks rises into reach, a point changing its place on the wheel
@@ -718,7 +768,7 @@ impl RailsAlongTrack {
                     continue;
                 };
                 let gap = |u: f64| head.gap_m(u);
-                let Some((u, g)) = local_minimum(&gap, seed.wheel_y_m) else {
+                let Some((u, g)) = gap_minimum(|u| head.gap_derivatives(u), seed.wheel_y_m) else {
                     continue;
                 };
                 // One basin, one point: keep the deeper.
@@ -776,53 +826,6 @@ fn same_basin(f: &impl Fn(f64) -> Option<f64>, p: (f64, f64), q: (f64, f64)) -> 
         let u = p.0 + (q.0 - p.0) * k as f64 / BASIN_SAMPLES as f64;
         f(u).is_some_and(|g| g <= level)
     })
-}
-
-/// The minimum of `f` nearest to `u0` along the wheel: downhill in steps
-/// growing from 0.05 mm up to 1 mm, then parabolic steps on a shrinking
-/// bracket until one over ±0.05 mm has placed the vertex (the parabola
-/// through the gap 0.05 mm either side puts it within a fraction of a
-/// micrometre of the minimum, where the gap is exact to some 1e-10 m even
-/// on a flange). A table point is usually that close already: four
-/// evaluations. `None` when `f` is undefined at `u0`.
-fn local_minimum(f: &impl Fn(f64) -> Option<f64>, u0: f64) -> Option<(f64, f64)> {
-    const H_FINE: f64 = 5.0e-5;
-    const H_MAX: f64 = 1.0e-3;
-    const MAX_ITERATIONS: usize = 80;
-    let g = |u: f64| f(u).unwrap_or(f64::INFINITY);
-    let (mut u, mut fu) = (u0, f(u0)?);
-    let mut h = H_FINE;
-    for _ in 0..MAX_ITERATIONS {
-        let (fl, fr) = (g(u - h), g(u + h));
-        if fl < fu && fl <= fr {
-            (u, fu) = (u - h, fl);
-            h = (1.6 * h).min(H_MAX);
-            continue;
-        }
-        if fr < fu {
-            (u, fu) = (u + h, fr);
-            h = (1.6 * h).min(H_MAX);
-            continue;
-        }
-        // Bracketed: the parabola's vertex, within half a step.
-        let curvature = fl - 2.0 * fu + fr;
-        let du = if curvature > 0.0 && curvature.is_finite() {
-            0.5 * h * (fl - fr) / curvature
-        } else {
-            0.0
-        };
-        if du != 0.0 {
-            let fv = g(u + du);
-            if fv < fu {
-                (u, fu) = (u + du, fv);
-            }
-        }
-        if h <= H_FINE {
-            break;
-        }
-        h = (2.0 * du.abs()).min(0.5 * h).max(H_FINE);
-    }
-    Some((u, fu))
 }
 
 #[cfg(test)]

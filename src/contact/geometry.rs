@@ -714,6 +714,7 @@ impl ContactGeometry {
 mod search;
 pub use search::gap_minimum;
 pub(crate) use search::golden_section_minimum;
+pub(crate) use search::height_derivatives;
 
 mod table;
 pub use table::{ContactTable, TableGrid, TableSide};

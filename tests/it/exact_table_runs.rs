@@ -64,3 +64,29 @@ fn the_exact_table_is_the_runs_default() {
     .unwrap();
     assert_eq!(named.tangential_model, TangentialModelKind::Fastsim);
 }
+
+/// Issue 19: the voided crossing's run with `"tangential_model":
+/// "fastsim"` finds its static equilibrium and runs. It did not (Newton
+/// cycled between 10 N and 40 N residuals at `wheelset_2.z` and
+/// `wheelset_4.z` for 150 iterations): the left wheels of wheelsets 2 and 4
+/// have a tread point where the turnout's contact search found one or the
+/// other of two twin minima of the profiles' interpolated gap 18 µm apart,
+/// and the point's normal force jumped by 51 N between them
+/// (`contact::along_track`'s test of twin minima). The search now finds the
+/// minimum of the profiles' fitted shapes, one point continuous in the pose.
+#[test]
+fn voided_crossing_with_fastsim_finds_its_equilibrium() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = copy_with(
+        dir.path(),
+        "paper_turnout_diverging_80kmh_coupled_voided_crossing.json",
+        |doc| {
+            doc["contact"]["tangential_model"] = serde_json::json!("fastsim");
+            doc["run"]["duration_s"] = serde_json::json!(0.005);
+        },
+    );
+    let out = dir.path().join("run.mcap");
+    let o = run_quiet(&scenario, &out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::metadata(&out).unwrap().len() > 0);
+}

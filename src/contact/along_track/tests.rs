@@ -82,19 +82,60 @@ fn a_head_one_station_lacks_rises_into_reach_continuously() {
 }
 
 #[test]
-fn the_local_minimum_is_found_from_near_and_far_seeds() {
-    // A parabola (a tread's gap) and a V with rounded bottom (a flange's).
-    let u0 = 0.0123;
-    let parabola = |u: f64| Some(-1e-4 + 2.0 * (u - u0) * (u - u0));
-    let flange = |u: f64| Some(-1e-4 + 0.5 * ((u - u0).powi(2) + 1e-8).sqrt());
-    for seed in [u0 + 1e-5, u0 - 3e-4, u0 + 4e-3] {
-        for f in [&parabola as &dyn Fn(f64) -> Option<f64>, &flange] {
-            let (u, g) = local_minimum(&f, seed).unwrap();
-            assert!((u - u0).abs() < 2e-6, "seed {seed}: {u}");
-            assert!(g - f(u0).unwrap() < 1e-9, "seed {seed}: {g}");
+fn the_gap_derivatives_are_the_blended_fitted_shapes() {
+    // A head that only moves between two stations: its gap and its
+    // derivatives along the wheel are those of plain track with the head at
+    // the blended position (`ContactGeometry::gap_derivatives`), the gap the
+    // same bits as `gap_m`; and `g'` is the slope of the gap to the
+    // profiles' resolution (their tangents fitted over ±1 mm against the
+    // interpolant's chord over 0.2 mm).
+    let (a, b) = (geometry(side(0.0, 0.0)), geometry(side(0.010, 0.002)));
+    let mid = geometry(side(0.003, 0.0006));
+    let pose = WheelsetPose {
+        lateral_m: 0.002,
+        vertical_m: -1e-4,
+        roll_rad: 1e-3,
+    };
+    let rolled = RolledPose::of(&pose);
+    let head = BlendedHead::new([&a, &b], Side::Left, &rolled, [Some(0), Some(0)], 0.3).unwrap();
+    let (mut checked, mut close) = (0, 0);
+    for k in 0..=50 {
+        let u = -0.03 + 0.001 * k as f64;
+        let Some(d) = head.gap_derivatives(u) else {
+            continue;
+        };
+        assert_eq!(d[0].to_bits(), head.gap_m(u).unwrap().to_bits(), "u {u}");
+        let want = mid
+            .gap_derivatives(Side::Left, &rolled, 0, u, &mut [usize::MAX; 2])
+            .unwrap();
+        for i in 0..3 {
+            let tol = 1e-9 * (1.0 + want[i].abs());
+            assert!(
+                (d[i] - want[i]).abs() < tol,
+                "u {u}, d{i}: {} against {}",
+                d[i],
+                want[i]
+            );
         }
+        let h = 1e-4;
+        let chord = (head.gap_m(u + h).unwrap() - head.gap_m(u - h).unwrap()) / (2.0 * h);
+        // Within a millimetre of a curvature jump (S1002's flange root at
+        // −22 mm, 60E1's R300/R80 joints) the ±1 mm fit rounds the jump off,
+        // by up to Δκ h / 8 ≈ 1e-2 (Δκ 77 1/m to the 13 mm radius).
+        assert!(
+            (d[1] - chord).abs() < 1.5e-2,
+            "u {u}: g' {} against the chord's {chord}",
+            d[1]
+        );
+        if (d[1] - chord).abs() < 1e-4 {
+            close += 1;
+        }
+        checked += 1;
     }
-    assert!(local_minimum(&|_| None, 0.0).is_none());
+    assert!(checked > 40, "{checked} wheel points on the head");
+    // On the tread, away from the joints (two thirds of the points here),
+    // within 1e-4: the fit's rounding of a slowly changing curvature.
+    assert!(close * 3 >= checked * 2, "{close} of {checked} within 1e-4");
 }
 
 #[test]
@@ -113,7 +154,7 @@ fn the_curvature_across_the_patch_is_the_surfaces_relative_curvature() {
         0.0,
     )
     .unwrap();
-    let (u, _) = local_minimum(&|u| head.gap_m(u), -0.015).unwrap();
+    let (u, _) = gap_minimum(|u| head.gap_derivatives(u), -0.015).unwrap();
     let p = head.point(u).unwrap();
     let piece = &g.rail_side(Side::Left).pieces[0];
     let pointwise = g.wheel().curvature_per_m(u) - piece.profile.curvature_per_m(p.rail_y_m);
@@ -122,4 +163,75 @@ fn the_curvature_across_the_patch_is_the_surfaces_relative_curvature() {
         across > 0.0 && (across / pointwise - 1.0).abs() < 0.1,
         "across {across} 1/m, at the point {pointwise} 1/m"
     );
+}
+
+/// The normal force of the one point `blend_points` finds from a tread seed
+/// at `lateral_m` (the rest of the pose fixed), by Hertz from its gap, its
+/// contact angle and its curvature sums, steel on steel.
+fn tread_normal_force_n(rails: &RailsAlongTrack, lateral_m: f64) -> (f64, ContactPoint) {
+    // Issue 19: the pose of a twin minimum (below).
+    let pose = WheelsetPose {
+        lateral_m,
+        vertical_m: 6.827717331e-4,
+        roll_rad: -3.0e-4,
+    };
+    let seed = ContactPoint {
+        wheel_y_m: -0.0178,
+        ..ContactPoint::default()
+    };
+    let mut out = [BlendedPoint::default(); MAX_BLENDED_POINTS];
+    let n = rails.blend_points(0, 0, 0.0, Side::Left, &pose, 0.0, [&[seed], &[]], &mut out);
+    assert_eq!(n, 1, "one tread point at {lateral_m} m");
+    let p = out[0].point;
+    let (a, b) = p.curvature_sums_per_m();
+    let e_star = crate::contact::hertz::CombinedMaterial::steel().contact_modulus_pa;
+    let hertz = crate::contact::hertz::HertzGeometry::new(a, b, e_star).unwrap();
+    (
+        hertz.normal_force_n(-out[0].gap_m * p.contact_angle_rad.cos()),
+        p,
+    )
+}
+
+/// Issue 19: the FASTSIM variant of the voided crossing found no static
+/// equilibrium because a tread point's normal force jumped by 51 N in the
+/// pose. S1002 on the turnout's uninclined 60E1: the cubic interpolant's gap
+/// ripples at the profiles' 0.1 mm point spacing, and where the gap is flat
+/// (a tread on the crown, here about 63 kN) that makes twin minima 10–20 µm
+/// apart, which of them the descent reaches changing with the pose. The
+/// search descended the interpolant's gap (the turnout's `local_minimum`
+/// before), so the point jumped between the twins and its force with it:
+/// at this pose (found by a scan of lateral displacement and roll) from
+/// wheel_y −18.2628 to −18.2819 mm and by 67 N, 62 830 → 62 897 N, across
+/// a lateral step of 1e-12 m. The minimum of the fitted shapes
+/// (tangents parallel) is one: the force across the same step changes by
+/// its slope in the pose, about 2e8 N/m here (0.1 mm of lateral
+/// displacement moves this force by some 20 kN at a fixed height), so by
+/// well under 0.01 N.
+#[test]
+fn the_tread_force_is_continuous_across_the_interpolants_twin_minima() {
+    let g = geometry(side(0.0, 0.0));
+    let grid = TableGrid {
+        lateral_min_m: -1e-3,
+        lateral_max_m: 1e-3,
+        lateral_step_m: 1e-3,
+        roll_max_rad: 1e-3,
+        roll_step_rad: 1e-3,
+    };
+    let rails = RailsAlongTrack::plain_from(g, grid, &search_side).unwrap();
+    let (y0, dy) = (3.9416917035e-3, 1e-12);
+    let (n0, p0) = tread_normal_force_n(&rails, y0);
+    let (n1, p1) = tread_normal_force_n(&rails, y0 + dy);
+    assert!(n0 > 6.0e4 && n0 < 8.0e4, "a tread load: {n0} N");
+    assert!(
+        (n1 - n0).abs() < 0.01,
+        "normal force {n0} N at {y0} m, {n1} N at {} m; the point at wheel_y {} and {} m",
+        y0 + dy,
+        p0.wheel_y_m,
+        p1.wheel_y_m
+    );
+    assert!((p1.wheel_y_m - p0.wheel_y_m).abs() < 1e-8);
+    // The slope in the pose over 1 µm, the smooth change the bound allows
+    // for: some 200 N.
+    let (n2, _) = tread_normal_force_n(&rails, y0 + 1e-6);
+    assert!((n2 - n0).abs() < 500.0, "{n0} -> {n2} N over 1 µm");
 }

@@ -70,6 +70,17 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
     None
 }
 
+/// A profile's `z'` and `z''` from its fitted tangent angle and curvature
+/// ([`crate::contact::profile::Profile::shape_at`]): `z' = tan θ`, `z'' =
+/// κ (1 + z'²)^(3/2)`, the power as a product with a square root (`powf`
+/// was a sixth of a moving-mass run).
+#[inline]
+pub(crate) fn height_derivatives(slope_rad: f64, curvature_per_m: f64) -> (f64, f64) {
+    let t = slope_rad.tan();
+    let q = 1.0 + t * t;
+    (t, curvature_per_m * q * q.sqrt())
+}
+
 /// The minimum of `f` on `[a, b]` by golden-section search: the middle of
 /// the bracket after `iterations` steps, each shrinking it by 0.618.
 pub(crate) fn golden_section_minimum(
@@ -330,7 +341,7 @@ impl ContactGeometry {
     /// z_w'' − z_r'' u_r'² − z_r' u_r''`, with `z'' = κ (1 + z'²)^1.5`.
     /// `cursors` are the wheel's and the rail's profile intervals of the
     /// previous evaluation ([`Profile::shape_at_walking`]).
-    pub(super) fn gap_derivatives(
+    pub(crate) fn gap_derivatives(
         &self,
         side: Side,
         pose: &RolledPose,
@@ -345,15 +356,8 @@ impl ContactGeometry {
         let (y, z) = self.wheel_point_of_height(side, pose, u, zw);
         let ur = s * y - piece.lateral_offset_m;
         let [zr, slope_r, kappa_r] = piece.profile.shape_at_walking(ur, &mut cursors[1])?;
-        // z'' = κ (1 + z'²)^(3/2), the power as a product with a square
-        // root: `powf` was a sixth of a moving-mass run.
-        let second = |slope: f64, kappa: f64| {
-            let t = slope.tan();
-            let q = 1.0 + t * t;
-            (t, kappa * q * q.sqrt())
-        };
-        let (dzw, ddzw) = second(slope_w, kappa_w);
-        let (dzr, ddzr) = second(slope_r, kappa_r);
+        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
+        let (dzr, ddzr) = height_derivatives(slope_r, kappa_r);
         let dur = s * (cp * s - sp * dzw);
         let ddur = -s * sp * ddzw;
         let dz = sp * s + cp * dzw;
