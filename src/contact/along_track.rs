@@ -768,7 +768,7 @@ impl RailsAlongTrack {
                     continue;
                 };
                 let gap = |u: f64| head.gap_m(u);
-                let Some((u, g)) = gap_minimum(|u| head.gap_derivatives(u), seed.wheel_y_m) else {
+                let Some((u, g)) = head_minimum(&head, seed.wheel_y_m) else {
                     continue;
                 };
                 // One basin, one point: keep the deeper.
@@ -826,6 +826,69 @@ fn same_basin(f: &impl Fn(f64) -> Option<f64>, p: (f64, f64), q: (f64, f64)) -> 
         let u = p.0 + (q.0 - p.0) * k as f64 / BASIN_SAMPLES as f64;
         f(u).is_some_and(|g| g <= level)
     })
+}
+
+/// The contact point's place on `head` from a seed at `u0`, and its gap:
+/// the minimum of the fitted shapes' gap, where the wheel's and the head's
+/// fitted tangents are parallel ([`BlendedHead::gap_derivatives`],
+/// [`gap_minimum`]); where that descent finds none (it gives none where it
+/// runs off the head's profile or does not converge: the cut heads of a
+/// switch rail end in a rounded edge of 0.2–3 mm radius, finer than the
+/// ±1 mm fit), the interpolant's minimum nearest to the seed
+/// ([`local_minimum`], the search before). Without that the point was lost
+/// there: on the irregular paper turnout's switch rail (s = 63.99 m, the
+/// left wheel) the wheel lost its contact for a step and landed at 82 kN.
+fn head_minimum(head: &BlendedHead, u0: f64) -> Option<(f64, f64)> {
+    gap_minimum(|u| head.gap_derivatives(u), u0).or_else(|| local_minimum(&|u| head.gap_m(u), u0))
+}
+
+/// The minimum of `f` (the interpolant's gap) nearest to `u0` along the
+/// wheel, where the fitted shapes' search finds none on the head
+/// ([`head_minimum`]): downhill in steps
+/// growing from 0.05 mm up to 1 mm, then parabolic steps on a shrinking
+/// bracket until one over ±0.05 mm has placed the vertex (the parabola
+/// through the gap 0.05 mm either side puts it within a fraction of a
+/// micrometre of the minimum, where the gap is exact to some 1e-10 m even
+/// on a flange). A table point is usually that close already: four
+/// evaluations. `None` when `f` is undefined at `u0`.
+fn local_minimum(f: &impl Fn(f64) -> Option<f64>, u0: f64) -> Option<(f64, f64)> {
+    const H_FINE: f64 = 5.0e-5;
+    const H_MAX: f64 = 1.0e-3;
+    const MAX_ITERATIONS: usize = 80;
+    let g = |u: f64| f(u).unwrap_or(f64::INFINITY);
+    let (mut u, mut fu) = (u0, f(u0)?);
+    let mut h = H_FINE;
+    for _ in 0..MAX_ITERATIONS {
+        let (fl, fr) = (g(u - h), g(u + h));
+        if fl < fu && fl <= fr {
+            (u, fu) = (u - h, fl);
+            h = (1.6 * h).min(H_MAX);
+            continue;
+        }
+        if fr < fu {
+            (u, fu) = (u + h, fr);
+            h = (1.6 * h).min(H_MAX);
+            continue;
+        }
+        // Bracketed: the parabola's vertex, within half a step.
+        let curvature = fl - 2.0 * fu + fr;
+        let du = if curvature > 0.0 && curvature.is_finite() {
+            0.5 * h * (fl - fr) / curvature
+        } else {
+            0.0
+        };
+        if du != 0.0 {
+            let fv = g(u + du);
+            if fv < fu {
+                (u, fu) = (u + du, fv);
+            }
+        }
+        if h <= H_FINE {
+            break;
+        }
+        h = (2.0 * du.abs()).min(0.5 * h).max(H_FINE);
+    }
+    Some((u, fu))
 }
 
 #[cfg(test)]

@@ -139,6 +139,22 @@ fn the_gap_derivatives_are_the_blended_fitted_shapes() {
 }
 
 #[test]
+fn the_local_minimum_is_found_from_near_and_far_seeds() {
+    // A parabola (a tread's gap) and a V with rounded bottom (a flange's).
+    let u0 = 0.0123;
+    let parabola = |u: f64| Some(-1e-4 + 2.0 * (u - u0) * (u - u0));
+    let flange = |u: f64| Some(-1e-4 + 0.5 * ((u - u0).powi(2) + 1e-8).sqrt());
+    for seed in [u0 + 1e-5, u0 - 3e-4, u0 + 4e-3] {
+        for f in [&parabola as &dyn Fn(f64) -> Option<f64>, &flange] {
+            let (u, g) = local_minimum(&f, seed).unwrap();
+            assert!((u - u0).abs() < 2e-6, "seed {seed}: {u}");
+            assert!(g - f(u0).unwrap() < 1e-9, "seed {seed}: {g}");
+        }
+    }
+    assert!(local_minimum(&|_| None, 0.0).is_none());
+}
+
+#[test]
 fn the_curvature_across_the_patch_is_the_surfaces_relative_curvature() {
     // A centred wheel on the uninclined plain head touches it 10 mm
     // to the gauge side of the taping line, on 60E1's R80 part, where
