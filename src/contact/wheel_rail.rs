@@ -395,7 +395,38 @@ impl WheelRailModel {
         speed_m_s: f64,
         curvature_1_per_m: f64,
     ) -> Result<WheelForces, ContactError> {
-        self.wheel_forces(
+        let mut out = WheelForces::default();
+        self.wheel_forces_in_run_into(
+            memory,
+            wheelset,
+            side,
+            s_m,
+            motion,
+            rail,
+            speed_m_s,
+            curvature_1_per_m,
+            &mut out,
+        )?;
+        Ok(out)
+    }
+
+    /// [`Self::wheel_forces_in_run`] written into `out` (the time loop's
+    /// record of the wheel, without the copies of a returned record of
+    /// some 2 kB); on an error `out` holds what was evaluated so far.
+    #[allow(clippy::too_many_arguments)]
+    pub fn wheel_forces_in_run_into(
+        &self,
+        memory: &mut ContactMemory,
+        wheelset: usize,
+        side: Side,
+        s_m: f64,
+        motion: &WheelsetMotion,
+        rail: &RailMotion,
+        speed_m_s: f64,
+        curvature_1_per_m: f64,
+        out: &mut WheelForces,
+    ) -> Result<(), ContactError> {
+        self.wheel_forces_into(
             side,
             s_m,
             motion,
@@ -404,6 +435,7 @@ impl WheelRailModel {
             curvature_1_per_m,
             &mut memory.hertz[wheelset][side as usize],
             memory.creep_table.as_mut(),
+            out,
         )
     }
 
@@ -423,6 +455,36 @@ impl WheelRailModel {
         cache: &mut HertzCache,
         table: Option<&mut FastsimTable>,
     ) -> Result<WheelForces, ContactError> {
+        let mut out = WheelForces::default();
+        self.wheel_forces_into(
+            side,
+            s_m,
+            motion,
+            rail,
+            speed_m_s,
+            curvature_1_per_m,
+            cache,
+            table,
+            &mut out,
+        )?;
+        Ok(out)
+    }
+
+    /// [`Self::wheel_forces`] written into `out`; on an error `out` holds
+    /// what was evaluated so far.
+    #[allow(clippy::too_many_arguments)]
+    pub fn wheel_forces_into(
+        &self,
+        side: Side,
+        s_m: f64,
+        motion: &WheelsetMotion,
+        rail: &RailMotion,
+        speed_m_s: f64,
+        curvature_1_per_m: f64,
+        cache: &mut HertzCache,
+        table: Option<&mut FastsimTable>,
+        out: &mut WheelForces,
+    ) -> Result<(), ContactError> {
         // The rail's roll φ about its head's top: for the geometry, the
         // wheelset rolled by −φ about that point over an unrolled rail (its
         // centre moves laterally by r0 φ, vertically by y_head φ).
@@ -465,6 +527,7 @@ impl WheelRailModel {
                 curvature_1_per_m,
                 cache.bank(0, None),
                 table,
+                out,
             );
         }
         // Along a turnout's cross sections: the minima of the gap over the
@@ -529,6 +592,7 @@ impl WheelRailModel {
             curvature_1_per_m,
             cache.bank(key, None),
             table,
+            out,
         )
     }
 
@@ -601,10 +665,11 @@ impl WheelRailModel {
         curvature_1_per_m: f64,
         cache: &mut HertzBank,
         mut table: Option<&mut FastsimTable>,
-    ) -> Result<WheelForces, ContactError> {
+        out: &mut WheelForces,
+    ) -> Result<(), ContactError> {
         let s = side.sign();
         let loci = yaw_loci(s, candidates, motion);
-        let mut out = WheelForces {
+        *out = WheelForces {
             out_of_table,
             ..WheelForces::default()
         };
@@ -641,9 +706,9 @@ impl WheelRailModel {
                 &relative,
                 w,
                 &kinematics,
-                &mut out,
+                out,
             )?;
-            return Ok(out);
+            return Ok(());
         }
         let depth = region_depths(candidates, &loci, gap_at);
         for (slot, c) in candidates.iter().enumerate() {
@@ -662,7 +727,7 @@ impl WheelRailModel {
             // A blended cross section's share (exactly 1 on plain track).
             out.add(c.weight, point);
         }
-        Ok(out)
+        Ok(())
     }
 }
 

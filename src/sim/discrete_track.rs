@@ -57,6 +57,7 @@
 //! (the conservative bound).
 
 use std::any::Any;
+use std::cell::RefCell;
 
 use crate::contact::geometry::Side;
 use crate::sparse::{CellLayout, CellPair, Csc, SymmetricPair, TripletBuilder};
@@ -145,6 +146,13 @@ pub struct DiscreteTrackModel {
     /// Whether the rails under the wheels are implicit (module docs); off,
     /// Zhai's explicit step advances every DOF.
     implicit_rails: bool,
+    /// The rail weights last looked up for each wheel, by `2 × wheelset +
+    /// rail`: the position's bits and the weights there. A step looks each
+    /// wheel's up three times at one position (its rail's motion, its load,
+    /// the implicit rails); the weights are a function of the rail and the
+    /// position on the model's fixed sleepers, so a repeat is the lookup's
+    /// own result.
+    weights_memo: RefCell<Vec<Option<(u64, RailWeights)>>>,
 }
 
 impl DiscreteTrackModel {
@@ -222,6 +230,7 @@ impl DiscreteTrackModel {
             voided_lateral: voided,
             loads: Vec::new(),
             implicit_rails: true,
+            weights_memo: RefCell::new(Vec::new()),
         }
     }
 
@@ -287,6 +296,19 @@ impl DiscreteTrackModel {
     pub fn weights(&self, rail: usize, s_m: f64) -> Option<RailWeights> {
         weights_of(&self.track, self.lateral.as_ref(), rail, s_m)
     }
+
+    /// [`Self::weights`] of the wheel of wheelset `wheelset` on `rail` at
+    /// `s_m`, from the memo when that wheel's last lookup was at `s_m`.
+    fn wheel_weights(&self, wheelset: usize, rail: usize, s_m: f64) -> Option<RailWeights> {
+        memo_weights(
+            &self.weights_memo,
+            &self.track,
+            self.lateral.as_ref(),
+            wheelset,
+            rail,
+            s_m,
+        )
+    }
 }
 
 /// The track's DOFs sleeper by sleeper: the vertical track's six a sleeper,
@@ -303,6 +325,62 @@ fn cell_layout(track: &DiscreteTrack, lateral: Option<&LateralTrack>) -> CellLay
     }
 }
 
+/// `f = g − f` for every entry, with AVX where the CPU has it (checked at
+/// run time; the same subtraction of each entry either way).
+fn subtract_from(g: &[f64], f: &mut [f64]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just now).
+        unsafe { subtract_from_avx(g, f) };
+        return;
+    }
+    subtract_from_lanes(g, f);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn subtract_from_avx(g: &[f64], f: &mut [f64]) {
+    subtract_from_lanes(g, f);
+}
+
+/// The loop of [`subtract_from`], its lengths checked once so that it
+/// compiles to vector lanes.
+#[inline(always)]
+fn subtract_from_lanes(g: &[f64], f: &mut [f64]) {
+    let n = f.len();
+    let g = &g[..n];
+    for i in 0..n {
+        f[i] = g[i] - f[i];
+    }
+}
+
+/// [`weights_of`] through `memo` (the field `weights_memo` of
+/// [`DiscreteTrackModel`], of `track` and `lateral`), for the wheel of
+/// wheelset `wheelset` on `rail` at `s_m`.
+fn memo_weights(
+    memo: &RefCell<Vec<Option<(u64, RailWeights)>>>,
+    track: &DiscreteTrack,
+    lateral: Option<&LateralTrack>,
+    wheelset: usize,
+    rail: usize,
+    s_m: f64,
+) -> Option<RailWeights> {
+    let slot = 2 * wheelset + rail;
+    let bits = s_m.to_bits();
+    let mut memo = memo.borrow_mut();
+    if let Some(&Some((b, w))) = memo.get(slot) {
+        if b == bits {
+            return Some(w);
+        }
+    }
+    let w = weights_of(track, lateral, rail, s_m)?;
+    if memo.len() <= slot {
+        memo.resize(slot + 1, None);
+    }
+    memo[slot] = Some((bits, w));
+    Some(w)
+}
+
 /// Rail DOF weights of `rail` at `s_m` on `track` with `lateral`; `None`
 /// off the track model.
 fn weights_of(
@@ -315,10 +393,11 @@ fn weights_of(
     Some(match lateral {
         Some(l) => {
             let ol = track.dof_count();
+            let (lateral, roll) = l.rail_point_and_roll_weights(rail, s_m)?;
             RailWeights {
                 vertical,
-                lateral: l.rail_point_weights(rail, s_m)?.map(|(d, w)| (ol + d, w)),
-                roll: l.rail_roll_weights(rail, s_m)?.map(|(d, w)| (ol + d, w)),
+                lateral: lateral.map(|(d, w)| (ol + d, w)),
+                roll: roll.map(|(d, w)| (ol + d, w)),
                 head_m: l.section().head_top_above_centroid_m,
             }
         }
@@ -402,13 +481,13 @@ impl TrackModel for DiscreteTrackModel {
 
     fn rail_motion(
         &self,
-        _wheelset: usize,
+        wheelset: usize,
         side: Side,
         s_m: f64,
         x: &[f64],
         v: &[f64],
     ) -> Option<RailMotion> {
-        let weights = self.weights(rail_of(side), s_m)?;
+        let weights = self.wheel_weights(wheelset, rail_of(side), s_m)?;
         let head = weights.head_lateral();
         Some(RailMotion {
             y_m: weighted(&head, x),
@@ -423,9 +502,7 @@ impl TrackModel for DiscreteTrackModel {
     fn forces(&mut self, x: &[f64], v: &[f64], loads: &[RailLoad], force: &mut [f64]) {
         // The linear track: F = g − K u − C u̇.
         self.restoring_force(x, v, force);
-        for (f, g) in force.iter_mut().zip(&self.track_gravity_n) {
-            *f = g - *f;
-        }
+        subtract_from(&self.track_gravity_n, force);
         // Voided or bilinear ballast, outside the constant matrices.
         let ntv = self.track.dof_count();
         self.track
@@ -439,7 +516,8 @@ impl TrackModel for DiscreteTrackModel {
         self.loads.clear();
         self.loads.extend_from_slice(loads);
         for load in loads {
-            let Some(weights) = self.weights(rail_of(load.side), load.s_m) else {
+            let Some(weights) = self.wheel_weights(load.wheelset, rail_of(load.side), load.s_m)
+            else {
                 continue;
             };
             for &(d, wt) in &weights.vertical {

@@ -210,7 +210,6 @@ pub fn run_from(
     let mut state = State::new(eq.x, eq.v);
     let n = system.dof_count();
     let mut integrator = Zhai::new(dt, system.mass_diagonal());
-    let (mut x_sample, mut v_sample) = (vec![0.0; n], vec![0.0; n]);
     let mut samples = 0;
     let limits = setup.run.limits.clone();
     // Since when each wheel has had no contact, `[wheelset][left, right]`.
@@ -222,10 +221,6 @@ pub fn run_from(
         }
         system.reindex(t, &mut state);
         let sampling = k % stride == 0;
-        if sampling {
-            x_sample.copy_from_slice(&state.x);
-            v_sample.copy_from_slice(&state.v);
-        }
         let s_m = system.position_s_m(t);
         if k < steps || sampling {
             // The step evaluates the forces and accelerations at t.
@@ -239,12 +234,10 @@ pub fn run_from(
         }
         check_limits(system, &limits, &mut lost_since, t, s_m)?;
         if sampling {
-            if let Some(d) = x_sample
-                .iter()
-                .chain(&v_sample)
-                .chain(&state.a)
-                .position(|q| !q.is_finite())
-            {
+            // The state at t, which the step (always taken at a sample)
+            // advanced from.
+            let (x_sample, v_sample) = integrator.previous_state();
+            if let Some(d) = first_non_finite([x_sample, v_sample, &state.a]) {
                 return Err(RunError::NonFinite {
                     dof: system.dof_name(d % n),
                     t_s: t,
@@ -256,8 +249,8 @@ pub fn run_from(
                     t_s: t,
                     s_m,
                     system,
-                    x: &x_sample,
-                    v: &v_sample,
+                    x: x_sample,
+                    v: v_sample,
                     a: &state.a,
                 })
                 .map_err(RunError::Observer)?;
@@ -271,6 +264,21 @@ pub fn run_from(
         samples,
         equilibrium_iterations: iterations,
     })
+}
+
+/// The place of the first value of `parts`, one after the other, that is
+/// NaN or infinite. Each part is first checked whole in one pass that
+/// vectorizes (a sample's three state vectors are all finite but at the
+/// end of a failed run).
+fn first_non_finite(parts: [&[f64]; 3]) -> Option<usize> {
+    let all_finite = |p: &[f64]| p.iter().fold(true, |ok, q| ok & q.is_finite());
+    if parts.iter().all(|p| all_finite(p)) {
+        return None;
+    }
+    parts
+        .iter()
+        .flat_map(|p| p.iter())
+        .position(|q| !q.is_finite())
 }
 
 /// Stops the run when a wheel has been without contact too long or a contact

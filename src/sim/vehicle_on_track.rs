@@ -296,7 +296,9 @@ impl Dynamics for VehicleOnTrack {
                     .irregularity
                     .as_ref()
                     .map(|irr| rail.shift_by(&irr.at(s_w), k, self.speed_m_s));
-                match self.contact.wheel_forces_in_run(
+                // Written in place: the record is some 2 kB.
+                let wf = &mut self.wheels[i][k];
+                match self.contact.wheel_forces_in_run_into(
                     &mut self.contact_memory,
                     i,
                     side,
@@ -305,8 +307,9 @@ impl Dynamics for VehicleOnTrack {
                     &rail,
                     self.speed_m_s,
                     curvature,
+                    wf,
                 ) {
-                    Ok(mut wf) => {
+                    Ok(()) => {
                         wf.rail_irregularity_m = shift.unwrap_or_default();
                         self.vehicle.add_body_load(w, &wf.on_wheelset, force);
                         self.loads.push(RailLoad {
@@ -316,10 +319,9 @@ impl Dynamics for VehicleOnTrack {
                             on_rail_n: wf.on_rail_n,
                             moment_about_head_n_m: wf.on_rail_moment_n_m,
                         });
-                        self.wheels[i][k] = wf;
                     }
                     Err(e) => {
-                        self.wheels[i][k] = WheelForces::default();
+                        *wf = WheelForces::default();
                         first_error.get_or_insert(WheelError::Contact(e));
                     }
                 }

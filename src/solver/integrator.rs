@@ -132,7 +132,8 @@ pub struct Zhai {
     force: Vec<f64>,
     /// The step's new acceleration before it goes into the state.
     acceleration: Vec<f64>,
-    /// The state at the last step's start, for systems with implicit DOFs.
+    /// The state at the last step's start (the implicit advance's old
+    /// state, [`Self::previous_state`]).
     x_old: Vec<f64>,
     v_old: Vec<f64>,
 }
@@ -181,6 +182,14 @@ impl Zhai {
         self.step_s
     }
 
+    /// The positions and velocities at the last step's start (after the
+    /// system's [`Dynamics::reindex`]), the state [`Self::step`] advanced
+    /// from: what a sample of that instant records, without a copy. Empty
+    /// before the first step.
+    pub fn previous_state(&self) -> (&[f64], &[f64]) {
+        (&self.x_old, &self.v_old)
+    }
+
     /// Advances `state` from `t_s` to `t_s + Δt`; on a failed force
     /// evaluation returns its error and leaves `state` as it was.
     pub fn step<D: Dynamics>(
@@ -204,40 +213,33 @@ impl Zhai {
             (self.psi, self.phi)
         };
         let h = self.step_s;
-        let h2 = h * h;
-        let implicit = system.has_implicit_dofs();
         let State {
             x, v, a: a_prev, ..
         } = state;
         let n = x.len();
         assert!(v.len() == n && a_prev.len() == n && self.acceleration.len() == n);
-        let (xa, va) = (
-            |x: f64, v: f64, a: f64, a_prev: f64| {
-                x + (v * h + (0.5 + psi) * a * h2 - psi * a_prev * h2)
+        // The new state goes into the scratch, which then becomes the
+        // state: the old one stays for the implicit advance and for
+        // [`Self::previous_state`], uncopied.
+        self.x_old.resize(n, 0.0);
+        self.v_old.resize(n, 0.0);
+        zhai_update(
+            Update {
+                x_new: &mut self.x_old,
+                v_new: &mut self.v_old,
+                x,
+                v,
+                a: &self.acceleration,
+                a_prev,
             },
-            |v: f64, a: f64, a_prev: f64| v + ((1.0 + phi) * a * h - phi * a_prev * h),
+            h,
+            psi,
+            phi,
         );
-        if implicit {
-            // The new state goes into the scratch, which then becomes the
-            // state: the old one stays for the implicit advance, uncopied.
-            self.x_old.resize(n, 0.0);
-            self.v_old.resize(n, 0.0);
-            for i in 0..n {
-                let (a, ap) = (self.acceleration[i], a_prev[i]);
-                self.x_old[i] = xa(x[i], v[i], a, ap);
-                self.v_old[i] = va(v[i], a, ap);
-            }
-            std::mem::swap(x, &mut self.x_old);
-            std::mem::swap(v, &mut self.v_old);
-        } else {
-            for i in 0..n {
-                let (a, ap) = (self.acceleration[i], a_prev[i]);
-                x[i] = xa(x[i], v[i], a, ap);
-                v[i] = va(v[i], a, ap);
-            }
-        }
+        std::mem::swap(x, &mut self.x_old);
+        std::mem::swap(v, &mut self.v_old);
         std::mem::swap(&mut self.acceleration, a_prev);
-        if implicit {
+        if system.has_implicit_dofs() {
             system.advance_implicit(ImplicitStep {
                 step_s: h,
                 phi,
@@ -250,6 +252,56 @@ impl Zhai {
         }
         state.steps_taken += 1;
         Ok(())
+    }
+}
+
+/// The arrays of one [`zhai_update`]: the old state and accelerations
+/// in, the new state out.
+struct Update<'a> {
+    x_new: &'a mut [f64],
+    v_new: &'a mut [f64],
+    x: &'a [f64],
+    v: &'a [f64],
+    a: &'a [f64],
+    a_prev: &'a [f64],
+}
+
+/// Zhai's formulas (module docs) for every DOF, with AVX where the CPU has
+/// it (checked at run time): the same operations in the same order for
+/// each DOF either way (Rust fuses no multiply and add), so the same bits.
+fn zhai_update(u: Update<'_>, h: f64, psi: f64, phi: f64) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX (checked just now).
+        unsafe { zhai_update_avx(u, h, psi, phi) };
+        return;
+    }
+    zhai_update_lanes(u, h, psi, phi);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn zhai_update_avx(u: Update<'_>, h: f64, psi: f64, phi: f64) {
+    zhai_update_lanes(u, h, psi, phi);
+}
+
+/// The loop of [`zhai_update`]: its slices' lengths checked once, so that
+/// it compiles to vector lanes (the arrays are distinct).
+#[inline(always)]
+fn zhai_update_lanes(u: Update<'_>, h: f64, psi: f64, phi: f64) {
+    let h2 = h * h;
+    let n = u.x_new.len();
+    assert!(
+        u.v_new.len() == n
+            && u.x.len() == n
+            && u.v.len() == n
+            && u.a.len() == n
+            && u.a_prev.len() == n
+    );
+    for i in 0..n {
+        let (x, v, a, a_prev) = (u.x[i], u.v[i], u.a[i], u.a_prev[i]);
+        u.x_new[i] = x + (v * h + (0.5 + psi) * a * h2 - psi * a_prev * h2);
+        u.v_new[i] = v + ((1.0 + phi) * a * h - phi * a_prev * h);
     }
 }
 

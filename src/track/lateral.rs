@@ -386,6 +386,29 @@ impl LateralTrack {
         ])
     }
 
+    /// [`Self::rail_point_weights`] and [`Self::rail_roll_weights`] of
+    /// `rail` at `s_m` from one search for the element: the same values.
+    pub fn rail_point_and_roll_weights(
+        &self,
+        rail: usize,
+        s_m: f64,
+    ) -> Option<([(usize, f64); 4], [(usize, f64); 2])> {
+        let (i, x_r, length) = element_at(&self.s_m, s_m)?;
+        let w = beam::deflection_weights(x_r, length);
+        Some((
+            [
+                (self.rail_v(rail, i), w[0]),
+                (self.rail_slope(rail, i), w[1]),
+                (self.rail_v(rail, i + 1), w[2]),
+                (self.rail_slope(rail, i + 1), w[3]),
+            ],
+            [
+                (self.rail_roll(rail, i), 1.0 - x_r),
+                (self.rail_roll(rail, i + 1), x_r),
+            ],
+        ))
+    }
+
     /// The DOF weights that give the lateral rail displacement of `rail` at
     /// `s_m`, and distribute a lateral point load there (the same Hermite
     /// functions as vertically). `None` outside the first and last sleeper.

@@ -57,6 +57,20 @@ impl ImplicitRails {
 /// at a time (a wheel's 6 × 6 with the rails' roll), within which a wheel's
 /// element may still leave zeros.
 fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize, first: &mut Vec<usize>) -> bool {
+    // A wheel alone on its rail element makes a 6 × 6 block (its element's
+    // four lateral DOFs and two rolls): that size compiled on its own, its
+    // loops' bounds known (the same loops, so the same bits).
+    if n == 6 {
+        cholesky_solve_of_order(a, b, 6, first)
+    } else {
+        cholesky_solve_of_order(a, b, n, first)
+    }
+}
+
+/// [`cholesky_solve`]'s loops, inlined into each of its calls.
+#[inline(always)]
+fn cholesky_solve_of_order(a: &mut [f64], b: &mut [f64], n: usize, first: &mut Vec<usize>) -> bool {
+    let (a, b) = (&mut a[..n * n], &mut b[..n]);
     first.clear();
     first.extend((0..n).map(|i| (0..i).find(|&k| a[i * n + k] != 0.0).unwrap_or(i)));
     for j in 0..n {
@@ -148,9 +162,11 @@ impl DiscreteTrackModel {
         let mut entries: [(usize, f64); 6] = [(0, 0.0); 6];
         r.entries.clear();
         for load in &self.loads {
-            let Some(weights) = weights_of(
+            let Some(weights) = memo_weights(
+                &self.weights_memo,
                 &self.track,
                 self.lateral.as_ref(),
+                load.wheelset,
                 rail_of(load.side),
                 load.s_m,
             ) else {
