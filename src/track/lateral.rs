@@ -392,7 +392,7 @@ impl LateralTrack {
         &self,
         rail: usize,
         s_m: f64,
-    ) -> Option<([(usize, f64); 4], [(usize, f64); 2])> {
+    ) -> Option<(PointWeights, RollWeights)> {
         let (i, x_r, length) = element_at(&self.s_m, s_m)?;
         let w = beam::deflection_weights(x_r, length);
         Some((
@@ -503,6 +503,12 @@ impl LateralTrack {
         })
     }
 }
+
+/// A rail point's four Hermite DOFs (track numbering) and their weights.
+pub type PointWeights = [(usize, f64); 4];
+
+/// A rail point's two roll DOFs and their linear weights.
+pub type RollWeights = [(usize, f64); 2];
 
 /// The element containing `s_m` of nodes at `nodes_s_m` (increasing): its
 /// index, the relative position in it and its length.
