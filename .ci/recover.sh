@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 python="$1"
 dir="$(mktemp -d)"
+trap 'rm -rf "$dir"' EXIT
 target/release/trackdyn run scenarios/curve_r760_80kmh_moving_mass.json -o "$dir/run.mcap" --quiet &
 pid=$!
 leftover="$dir/.run.mcap.tmp-$pid"
@@ -26,4 +27,3 @@ info = json.load(sys.stdin)
 run = {m["name"]: m["entries"] for m in info["metadata"]}["run"]
 print("recovered:", info["message_count"], "messages,", info["chunk_count"], "chunks, run.status =", run["status"])
 sys.exit(0 if run["status"] == "killed" and info["read_from"] == "summary" and info["chunk_count"] >= 3 else 1)'
-rm -rf "$dir"

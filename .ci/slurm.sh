@@ -39,6 +39,7 @@ down() {
   stop_pid_file "$base/run/slurmd.pid"
   stop_pid_file "$base/run/slurmctld.pid"
   stop_pid_file "$munge_dir/munged.pid"
+  rm -rf "$base"
 }
 trap down EXIT
 

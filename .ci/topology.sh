@@ -8,6 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 python="$1"
 out="$(mktemp -d)"
+trap 'rm -rf "$out"' EXIT
 for scenario in quarter_car_80kmh_coupled single_wheelset_80kmh_coupled; do
   target/release/trackdyn run "scenarios/$scenario.json" -o "$out/$scenario.mcap" --quiet
   "$python" tools/check-recording "$out/$scenario.mcap"

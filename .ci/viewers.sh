@@ -15,6 +15,8 @@ say() { echo "[viewers +$(( $(date +%s) - start ))s] $*"; }
 artifacts="${VIEWER_ARTIFACTS:-$PWD/target/viewer-artifacts}"
 mkdir -p "$artifacts"
 work="$(mktemp -d)"
+server=""
+trap '[ -z "$server" ] || kill "$server" 2>/dev/null || true; rm -rf "$work"' EXIT
 port=$(( 20000 + RANDOM % 20000 ))
 
 say "system packages: chromium, mesa-vulkan-drivers, node"
@@ -70,7 +72,6 @@ say "Rerun: tools/mcap_to_rerun.py's .rrd"
 say "Foxglove Studio 1.48 in headless Chromium"
 APP_DIR="$work" DATA_DIR="$work" PORT="$port" node tests/viewers/foxglove/server.cjs > "$work/server.log" 2>&1 &
 server=$!
-trap 'kill "$server" 2>/dev/null || true' EXIT
 for _ in $(seq 50); do curl -sf -o /dev/null "http://127.0.0.1:$port/" && break; sleep 0.2; done
 NODE_PATH="$work/node_modules" node tests/viewers/foxglove/check.cjs "http://127.0.0.1:$port" turnout.mcap \
   trackdyn-paper-turnout "$artifacts/foxglove" 2.0 3.8 || failed=1
