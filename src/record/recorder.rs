@@ -9,7 +9,10 @@ use mcap::{Attachment, Compression, McapError, WriteOptions};
 
 use super::{RecordedMessage, GIT_COMMIT};
 
+mod chunked;
 mod sink;
+
+use chunked::ChunkedWriter;
 
 use sink::{Sink, WriterThread};
 
@@ -230,8 +233,15 @@ impl RecorderBuilder {
     /// even a recording finished before its first message says what it is.
     pub fn create<W: Write + Seek>(self, out: W) -> Result<McapRecorder<W>, RecordError> {
         let library = format!("{} {}", self.software_name, env!("CARGO_PKG_VERSION"));
-        let options = write_options("", &library, self.chunk_size_bytes, self.zstd_level);
-        let mut writer = options.create(out)?;
+        // The file `write_options` describes, each chunk compressed in one
+        // call (`chunked`).
+        let mut writer = ChunkedWriter::new(
+            out,
+            "",
+            &library,
+            self.chunk_size_bytes,
+            Some(self.zstd_level),
+        )?;
 
         let meta = |name: &str, entries: &[(&str, &str)]| Metadata {
             name: name.to_owned(),
@@ -510,8 +520,7 @@ impl<W: Write + Seek> McapRecorder<W> {
         }
         self.write_metadata("run", run)?;
         let mut writer = std::mem::replace(&mut self.writer, Sink::Finished).into_writer()?;
-        let summary = writer.finish()?;
-        let stats = summary.stats.unwrap_or_default();
+        let stats = writer.finish()?;
         let result = RecordingSummary {
             message_count: stats.message_count,
             messages_per_topic: self

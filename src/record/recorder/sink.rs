@@ -1,13 +1,12 @@
 //! Where the recorder's records go: the MCAP writer inline, or a writer
 //! thread fed with batches of encoded messages.
 
-use std::collections::BTreeMap;
 use std::io::{Seek, Write};
 
 use mcap::records::{MessageHeader, Metadata};
-use mcap::{McapError, Writer};
+use mcap::McapError;
 
-use super::RecordError;
+use super::{ChunkedWriter as Writer, RecordError};
 
 /// Bytes of encoded messages gathered before they go to the writer thread:
 /// a few hand-overs per coupled-run sample (some 150 kB), a few hundred a
@@ -15,8 +14,12 @@ use super::RecordError;
 const BATCH_BYTES: usize = 64 * 1024;
 
 /// Batches in flight between the simulation and the writer thread; the
-/// simulation waits when the writer falls this far behind.
-const BATCHES_IN_FLIGHT: usize = 2;
+/// simulation waits when the writer falls this far behind. The writer
+/// compresses a whole chunk (4 MB) in one call, some 8–10 ms on a 2-core
+/// AMD EPYC, while a coupled turnout run makes 0.5 MB of messages: 24
+/// batches (1.5 MB, at most 3 MB of buffers) keep the simulation from
+/// waiting at each chunk's end.
+const BATCHES_IN_FLIGHT: usize = 24;
 
 /// What the writer thread is asked to do, in order.
 enum Command {
@@ -82,7 +85,7 @@ impl<W: Write + Seek + Send + 'static> WriterThread<W> {
                         encoding,
                         reply,
                     } => {
-                        let id = writer.add_channel(schema_id, &topic, &encoding, &BTreeMap::new());
+                        let id = writer.add_channel(schema_id, &topic, &encoding);
                         let _ = reply.send(id);
                     }
                 }
@@ -194,7 +197,7 @@ fn write_batch<W: Write + Seek>(writer: &mut Writer<W>, batch: &[u8]) -> Result<
         };
         let len = u32::from_le_bytes(head[14..18].try_into().expect("4 bytes")) as usize;
         let (data, tail) = tail.split_at(len);
-        writer.write_to_known_channel(&header, data)?;
+        writer.write_message(&header, data)?;
         rest = tail;
     }
     Ok(())
@@ -234,7 +237,7 @@ impl<W: Write + Seek> Sink<W> {
         encoding: &str,
     ) -> Result<u16, RecordError> {
         match self {
-            Sink::Inline(w) => Ok(w.add_channel(schema_id, topic, encoding, &BTreeMap::new())?),
+            Sink::Inline(w) => Ok(w.add_channel(schema_id, topic, encoding)?),
             Sink::Thread(t) => t.register(|reply| Command::Channel {
                 schema_id,
                 topic: topic.to_owned(),
@@ -251,7 +254,7 @@ impl<W: Write + Seek> Sink<W> {
         data: &[u8],
     ) -> Result<(), RecordError> {
         match self {
-            Sink::Inline(w) => Ok(w.write_to_known_channel(header, data)?),
+            Sink::Inline(w) => Ok(w.write_message(header, data)?),
             Sink::Thread(t) => t.message(header, data),
             Sink::Finished => unreachable!("the recorder is finished"),
         }
