@@ -442,6 +442,16 @@ impl Defined {
                         header.channel_id
                     ));
                 }
+                // Indexes follow their chunk, whose channels are defined by
+                // then: one of another channel is damage (a chunk whose
+                // opcode was flipped to the message index's, say, would
+                // otherwise be skipped unnoticed with its messages).
+                Record::MessageIndex(index) if !self.channels.contains_key(&index.channel_id) => {
+                    return Err(format!(
+                        "a message index of channel {} that was never defined",
+                        index.channel_id
+                    ));
+                }
                 _ => {}
             }
         }
@@ -492,6 +502,10 @@ pub(crate) fn walk(
         damage: None,
     };
     let mut ended = false;
+    // The opcode of the previous record: a message index follows its chunk
+    // or another index (a chunk whose opcode was damaged into an unknown
+    // one would otherwise be skipped with its messages, unnoticed).
+    let mut previous_opcode = 0u8;
     while let Some(event) = reader.next_event() {
         let (opcode, data) = match event {
             Ok(LinearReadEvent::ReadRequest(need)) => {
@@ -517,6 +531,17 @@ pub(crate) fn walk(
                 break;
             }
         };
+        let follows = std::mem::replace(&mut previous_opcode, opcode);
+        if opcode == mcap::records::op::MESSAGE_INDEX
+            && follows != mcap::records::op::CHUNK
+            && follows != mcap::records::op::MESSAGE_INDEX
+        {
+            end.damage = Some(format!(
+                "a message index after chunk {} that follows no chunk",
+                end.chunks
+            ));
+            break;
+        }
         if opcode == mcap::records::op::CHUNK {
             let records = match chunk_records(data, limit) {
                 Ok(records) => records,

@@ -418,11 +418,31 @@ impl<W: Write + Seek> McapRecorder<W> {
         message: &M,
     ) -> Result<(), RecordError> {
         self.check_time(topic.index, log_time_ns)?;
-        self.buffer.clear();
-        message
-            .encode(&mut self.buffer)
-            .expect("a Vec grows to fit any message");
-        self.write_buffer(topic.index, log_time_ns)
+        // Encoded straight into the chunk (or the writer thread's batch):
+        // no copy of the message on the way.
+        let channel = &mut self.channels[topic.index];
+        // Sequence numbers count from 1: MCAP reserves 0 for "not assigned".
+        channel.sequence = channel.sequence.wrapping_add(1);
+        let header = MessageHeader {
+            channel_id: channel.id,
+            sequence: channel.sequence,
+            log_time: log_time_ns,
+            publish_time: log_time_ns,
+        };
+        let tap = &mut self.tap;
+        let topic_name = &channel.topic;
+        self.writer.message_with(
+            &header,
+            &mut |buf| message.encode(buf).expect("a Vec grows to fit any message"),
+            &mut |data| {
+                if let Some(tap) = tap {
+                    tap(topic_name, log_time_ns, data);
+                }
+            },
+        )?;
+        channel.last_log_time_ns = Some(log_time_ns);
+        channel.messages += 1;
+        Ok(())
     }
 
     /// Writes one `std_msgs/msg/String` holding `text` on `topic` at

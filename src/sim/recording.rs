@@ -30,6 +30,8 @@ pub struct RunRecorder<'r, W: Write + Seek> {
     replay: Option<ReplayRecorder>,
     /// Scratch: the travelling units' states of a sample.
     units: Vec<UnitSample>,
+    /// Scratch: the sleepers and rail nodes the 3D replay draws.
+    view: (Vec<SleeperPose>, Vec<RailNode>),
 }
 
 /// The topics of a track with sleepers of its own.
@@ -123,6 +125,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
             track,
             replay: None,
             units: Vec::new(),
+            view: (Vec::new(), Vec::new()),
         })
     }
 
@@ -201,10 +204,12 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
         if let Some(replay) = &mut self.replay {
             // A track with sleepers shows them and its rails as they
             // deflect; a travelling track has none of its own to show.
-            let (sleepers, rail_nodes) = match &self.track {
-                Some(topics) => track_view(topics),
-                None => (Vec::new(), Vec::new()),
-            };
+            let (sleepers, rail_nodes) = &mut self.view;
+            sleepers.clear();
+            rail_nodes.clear();
+            if let Some(topics) = &self.track {
+                track_view(topics, sleepers, rail_nodes);
+            }
             let input = ReplayInput {
                 t_s: s.t_s,
                 s_m: s.s_m,
@@ -213,8 +218,8 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
                 alignment: &sys.alignment,
                 wheels: &sys.wheels,
                 track: self.track.as_ref().map(|_| TrackView {
-                    sleepers: &sleepers,
-                    rail_nodes: &rail_nodes,
+                    sleepers,
+                    rail_nodes,
                 }),
             };
             replay.write(self.recorder, &input)?;
@@ -223,28 +228,28 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
     }
 }
 
-/// The sleepers and rail nodes of a sample as the 3D replay draws them.
-fn track_view(topics: &TrackTopics) -> (Vec<SleeperPose>, Vec<RailNode>) {
+/// The sleepers and rail nodes of a sample as the 3D replay draws them,
+/// appended to `sleepers` and `rails`.
+fn track_view(topics: &TrackTopics, sleepers: &mut Vec<SleeperPose>, rails: &mut Vec<RailNode>) {
     let info = topics.sampled();
-    let sleepers = info
-        .iter()
-        .zip(&topics.states)
-        .map(|(sleeper, st)| SleeperPose {
-            s_m: sleeper.s_m,
-            length_m: sleeper.length_m,
-            z_m: st.z_m,
-            roll_rad: st.roll_rad,
-        })
-        .collect();
-    let rails = info
-        .iter()
-        .zip(&topics.states)
-        .map(|(sleeper, st)| RailNode {
-            s_m: sleeper.s_m,
-            z_m: st.rail_z_m,
-        })
-        .collect();
-    (sleepers, rails)
+    sleepers.extend(
+        info.iter()
+            .zip(&topics.states)
+            .map(|(sleeper, st)| SleeperPose {
+                s_m: sleeper.s_m,
+                length_m: sleeper.length_m,
+                z_m: st.z_m,
+                roll_rad: st.roll_rad,
+            }),
+    );
+    rails.extend(
+        info.iter()
+            .zip(&topics.states)
+            .map(|(sleeper, st)| RailNode {
+                s_m: sleeper.s_m,
+                z_m: st.rail_z_m,
+            }),
+    );
 }
 
 /// The messages of a track with sleepers, of one sample.

@@ -294,18 +294,19 @@ impl ReplayRecorder {
                 let mem = &mut self.wheels[i][k];
                 let q = f.vertical_force_n();
                 let in_contact = f.count > 0 && q > 0.0;
-                let wheel = format!("wheelset_{} {side} wheel", i + 1);
+                // Named only when an event is logged (most samples log none).
+                let wheel = || format!("wheelset_{} {side} wheel", i + 1);
                 if !in_contact && !mem.lost_contact {
                     out.push((
                         Level::Warning,
                         "trackdyn.contact",
-                        format!("{wheel} loses contact with the rail at {}", at(s_w)),
+                        format!("{} loses contact with the rail at {}", wheel(), at(s_w)),
                     ));
                 } else if in_contact && mem.lost_contact {
                     out.push((
                         Level::Info,
                         "trackdyn.contact",
-                        format!("{wheel} is in contact again at {}", at(s_w)),
+                        format!("{} is in contact again at {}", wheel(), at(s_w)),
                     ));
                 }
                 mem.lost_contact = !in_contact;
@@ -325,7 +326,8 @@ impl ReplayRecorder {
                         Level::Warning,
                         "trackdyn.contact",
                         format!(
-                            "{wheel}: Y/Q = {y_over_q:.3} above Nadal's limit {limit:.3} at {}",
+                            "{}: Y/Q = {y_over_q:.3} above Nadal's limit {limit:.3} at {}",
+                            wheel(),
                             at(s_w)
                         ),
                     ));
@@ -336,7 +338,8 @@ impl ReplayRecorder {
                         Level::Info,
                         "trackdyn.contact",
                         format!(
-                            "{wheel}: Y/Q back below Nadal's limit at {} (peak {:.3})",
+                            "{}: Y/Q back below Nadal's limit at {} (peak {:.3})",
+                            wheel(),
                             at(s_w),
                             mem.peak_y_over_q
                         ),
@@ -348,7 +351,8 @@ impl ReplayRecorder {
                         Level::Warning,
                         "trackdyn.solver",
                         format!(
-                            "{wheel}: the wheelset left the contact table's lateral range at {}; contact held at the table's edge",
+                            "{}: the wheelset left the contact table's lateral range at {}; contact held at the table's edge",
+                            wheel(),
                             at(s_w)
                         ),
                     ));

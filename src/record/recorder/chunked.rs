@@ -10,9 +10,11 @@
 //! message), which copies them into its window and compresses each block
 //! against a circular buffer (zstd's slower "external dictionary" search);
 //! here a chunk's records are appended to one buffer and compressed from it
-//! in one call at the chunk's end, and nothing is written until then, so
-//! the output is written in order without seeking back. With compression
-//! off the two writers' files are the same bytes (a test holds them so).
+//! in one call at the chunk's end. As the crate does, a chunk's record is
+//! begun in the file when the chunk opens (length `u64::MAX`, placeholder
+//! fields) and its fields are written over once it is complete, so that a
+//! killed run's file looks as it did. With compression off the two
+//! writers' files are the same bytes (a test holds them so).
 //!
 //! The MCAP format: <https://mcap.dev/spec>.
 
@@ -130,6 +132,8 @@ pub(crate) struct ChunkedWriter<W: Write + Seek> {
     /// The open chunk's records, uncompressed.
     chunk: Vec<u8>,
     chunk_open: bool,
+    /// Where the open chunk's record starts in the file.
+    chunk_start: u64,
     chunk_bounds: Option<(u64, u64)>,
     /// The open chunk's message index, per channel id (0 unused).
     chunk_index: Vec<Vec<MessageIndexEntry>>,
@@ -170,6 +174,7 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             zstd,
             chunk: Vec::new(),
             chunk_open: false,
+            chunk_start: 0,
             chunk_bounds: None,
             chunk_index: Vec::new(),
             compressed: Vec::new(),
@@ -205,6 +210,11 @@ impl<W: Write + Seek> ChunkedWriter<W> {
     /// Writes `bytes` to the output, counted and hashed; a failure makes
     /// every later write fail.
     fn write_out(&mut self, bytes: &[u8]) -> Result<(), McapError> {
+        self.write_out_as(bytes, true)
+    }
+
+    /// As [`Self::write_out`], hashed or not.
+    fn write_out_as(&mut self, bytes: &[u8], hashed: bool) -> Result<(), McapError> {
         let out = self
             .out
             .as_mut()
@@ -214,7 +224,22 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             return Err(e.into());
         }
         self.position += bytes.len() as u64;
-        self.data_crc.update(bytes);
+        if hashed {
+            self.data_crc.update(bytes);
+        }
+        Ok(())
+    }
+
+    /// Moves the output to `to`.
+    fn seek_out(&mut self, to: std::io::SeekFrom) -> Result<(), McapError> {
+        let out = self
+            .out
+            .as_mut()
+            .expect("the output is held until into_inner");
+        if let Err(e) = out.seek(to) {
+            self.failed = true;
+            return Err(e.into());
+        }
         Ok(())
     }
 
@@ -226,14 +251,57 @@ impl<W: Write + Seek> ChunkedWriter<W> {
         written
     }
 
-    fn open_chunk(&mut self) {
-        if !self.chunk_open {
-            self.chunk_open = true;
-            self.chunk.clear();
-            // A chunk ends past `chunk_size` by at most one message: room for
-            // it, so that the buffer is not copied to grow.
-            let room = usize::try_from(self.chunk_size.min(1 << 26)).unwrap_or(1 << 26);
-            self.chunk.reserve(room + (64 << 10));
+    /// Starts a chunk: as the mcap crate's writer, its record is begun in
+    /// the file at once with the length `u64::MAX` and placeholder fields,
+    /// filled in when the chunk is written, so that the file of a killed
+    /// run ends in a chunk that says it was being written
+    /// (`record::read` tells it from damage).
+    fn open_chunk(&mut self) -> Result<(), McapError> {
+        if self.chunk_open {
+            return Ok(());
+        }
+        let compression = self.compression();
+        let rec = &mut self.record;
+        rec.clear();
+        put_chunk_header(
+            rec,
+            compression,
+            u64::MAX,
+            0,
+            0,
+            u64::MAX,
+            u32::MAX,
+            u64::MAX,
+        );
+        self.chunk_start = self.position;
+        let record = std::mem::take(&mut self.record);
+        let written = self.write_out_as(&record, false);
+        self.record = record;
+        written?;
+        // Out to the file now (not left in a buffer of the output until the
+        // chunk's end), so that a killed run's file ends in it.
+        let out = self
+            .out
+            .as_mut()
+            .expect("the output is held until into_inner");
+        if let Err(e) = out.flush() {
+            self.failed = true;
+            return Err(e.into());
+        }
+        self.chunk_open = true;
+        self.chunk.clear();
+        // A chunk ends past `chunk_size` by at most one message: room for
+        // it, so that the buffer is not copied to grow.
+        let room = usize::try_from(self.chunk_size.min(1 << 26)).unwrap_or(1 << 26);
+        self.chunk.reserve(room + (64 << 10));
+        Ok(())
+    }
+
+    fn compression(&self) -> &'static str {
+        if self.zstd.is_some() {
+            "zstd"
+        } else {
+            ""
         }
     }
 
@@ -254,7 +322,7 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             return Ok(i as u16 + 1);
         }
         let id = u16::try_from(self.schemas.len() + 1).map_err(|_| McapError::TooManySchemas)?;
-        self.open_chunk();
+        self.open_chunk()?;
         put_schema(&mut self.chunk, id, name, encoding, data);
         self.schemas.push(SchemaEntry {
             name: name.to_owned(),
@@ -282,7 +350,7 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             return Err(McapError::UnknownSchema(topic.into(), schema_id));
         }
         let id = u16::try_from(self.channels.len() + 1).map_err(|_| McapError::TooManyChannels)?;
-        self.open_chunk();
+        self.open_chunk()?;
         put_channel(&mut self.chunk, id, schema_id, topic, message_encoding);
         self.channels.push(ChannelEntry {
             schema_id,
@@ -298,6 +366,17 @@ impl<W: Write + Seek> ChunkedWriter<W> {
         header: &MessageHeader,
         data: &[u8],
     ) -> Result<(), McapError> {
+        self.write_message_with(header, &mut |buf| buf.extend_from_slice(data), &mut |_| {})
+    }
+
+    /// Writes a message on an added channel, its bytes appended to the
+    /// chunk by `encode`; `written` sees them.
+    pub(crate) fn write_message_with(
+        &mut self,
+        header: &MessageHeader,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+        written: &mut dyn FnMut(&[u8]),
+    ) -> Result<(), McapError> {
         self.check()?;
         let channel = header.channel_id;
         if channel == 0 || usize::from(channel) > self.channels.len() {
@@ -309,7 +388,7 @@ impl<W: Write + Seek> ChunkedWriter<W> {
         if self.chunk_open && self.chunk.len() as u64 > self.chunk_size {
             self.finish_chunk()?;
         }
-        self.open_chunk();
+        self.open_chunk()?;
         self.chunk_bounds = Some(bounds_with(self.chunk_bounds, t));
         let index = usize::from(channel);
         if self.chunk_index.len() <= index {
@@ -320,12 +399,17 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             offset: self.chunk.len() as u64,
         });
         let c = &mut self.chunk;
-        c.op_len(op::MESSAGE, 2 + 4 + 8 + 8 + data.len() as u64);
+        let len_at = c.len() + 1;
+        c.op_len(op::MESSAGE, 0);
         c.u16(channel);
         c.u32(header.sequence);
         c.u64(t);
         c.u64(header.publish_time);
-        c.extend_from_slice(data);
+        let data_at = c.len();
+        encode(c);
+        written(&c[data_at..]);
+        let len = (2 + 4 + 8 + 8 + c.len() - data_at) as u64;
+        c[len_at..len_at + 8].copy_from_slice(&len.to_le_bytes());
         Ok(())
     }
 
@@ -337,7 +421,7 @@ impl<W: Write + Seek> ChunkedWriter<W> {
         self.chunk_open = false;
         let uncompressed_size = self.chunk.len() as u64;
         let uncompressed_crc = crc32fast::hash(&self.chunk);
-        let compression = if self.zstd.is_some() { "zstd" } else { "" };
+        let compression = self.compression();
         if let Some(z) = &mut self.zstd {
             self.compressed.clear();
             self.compressed
@@ -353,18 +437,24 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             self.chunk.len()
         } as u64;
         let (start, end) = self.chunk_bounds.take().unwrap_or((0, 0));
-        let chunk_start_offset = self.position;
+        let chunk_start_offset = self.chunk_start;
+        // The records after the placeholder fields, then the fields
+        // themselves; the data section's CRC is of the bytes as they end
+        // up, the fields before the records.
         let rec = &mut self.record;
         rec.clear();
         let header_len = 8 + 8 + 8 + 4 + string_len(compression) + 8;
-        rec.op_len(op::CHUNK, header_len + compressed_size);
-        rec.u64(start);
-        rec.u64(end);
-        rec.u64(uncompressed_size);
-        rec.u32(uncompressed_crc);
-        rec.string(compression);
-        rec.u64(compressed_size);
-        self.write_record_out()?;
+        put_chunk_header(
+            rec,
+            compression,
+            header_len + compressed_size,
+            start,
+            end,
+            uncompressed_size,
+            uncompressed_crc,
+            compressed_size,
+        );
+        self.data_crc.update(&self.record);
         let data = if self.zstd.is_some() {
             std::mem::take(&mut self.compressed)
         } else {
@@ -377,6 +467,14 @@ impl<W: Write + Seek> ChunkedWriter<W> {
             self.chunk = data;
         }
         written?;
+        let data_end = self.position;
+        self.seek_out(std::io::SeekFrom::Start(chunk_start_offset))?;
+        let record = std::mem::take(&mut self.record);
+        let written = self.write_out_as(&record, false);
+        self.record = record;
+        written?;
+        self.seek_out(std::io::SeekFrom::End(0))?;
+        self.position = data_end;
         let chunk_length = self.position - chunk_start_offset;
 
         let indexes_start = self.position;
@@ -655,6 +753,27 @@ fn bounds_with(bounds: Option<(u64, u64)>, t: u64) -> (u64, u64) {
         None => (t, t),
         Some((start, end)) => (start.min(t), end.max(t)),
     }
+}
+
+/// A chunk record's opcode, length and fields up to its records.
+#[allow(clippy::too_many_arguments)]
+fn put_chunk_header(
+    buf: &mut Vec<u8>,
+    compression: &str,
+    record_len: u64,
+    message_start_time: u64,
+    message_end_time: u64,
+    uncompressed_size: u64,
+    uncompressed_crc: u32,
+    compressed_size: u64,
+) {
+    buf.op_len(op::CHUNK, record_len);
+    buf.u64(message_start_time);
+    buf.u64(message_end_time);
+    buf.u64(uncompressed_size);
+    buf.u32(uncompressed_crc);
+    buf.string(compression);
+    buf.u64(compressed_size);
 }
 
 fn put_schema(buf: &mut Vec<u8>, id: u16, name: &str, encoding: &str, data: &[u8]) {

@@ -140,6 +140,31 @@ impl<W: Write + Seek> WriterThread<W> {
         Ok(())
     }
 
+    /// As [`Self::message`], the message encoded by `encode` straight
+    /// into the batch; `written` sees its bytes.
+    fn message_with(
+        &mut self,
+        header: &MessageHeader,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+        written: &mut dyn FnMut(&[u8]),
+    ) -> Result<(), RecordError> {
+        self.batch
+            .extend_from_slice(&header.channel_id.to_le_bytes());
+        self.batch.extend_from_slice(&header.sequence.to_le_bytes());
+        self.batch.extend_from_slice(&header.log_time.to_le_bytes());
+        let len_at = self.batch.len();
+        self.batch.extend_from_slice(&[0; 4]);
+        encode(&mut self.batch);
+        let data = &self.batch[len_at + 4..];
+        let len = u32::try_from(data.len()).expect("a message under 4 GiB");
+        written(data);
+        self.batch[len_at..len_at + 4].copy_from_slice(&len.to_le_bytes());
+        if self.batch.len() >= BATCH_BYTES && !self.flush_batch() {
+            return Err(self.stopped());
+        }
+        Ok(())
+    }
+
     fn register(
         &mut self,
         command: impl FnOnce(std::sync::mpsc::Sender<Result<u16, McapError>>) -> Command,
@@ -256,6 +281,21 @@ impl<W: Write + Seek> Sink<W> {
         match self {
             Sink::Inline(w) => Ok(w.write_message(header, data)?),
             Sink::Thread(t) => t.message(header, data),
+            Sink::Finished => unreachable!("the recorder is finished"),
+        }
+    }
+
+    /// Writes a message whose bytes `encode` appends to the buffer it is
+    /// given; `written` sees them.
+    pub(super) fn message_with(
+        &mut self,
+        header: &MessageHeader,
+        encode: &mut dyn FnMut(&mut Vec<u8>),
+        written: &mut dyn FnMut(&[u8]),
+    ) -> Result<(), RecordError> {
+        match self {
+            Sink::Inline(w) => Ok(w.write_message_with(header, encode, written)?),
+            Sink::Thread(t) => t.message_with(header, encode, written),
             Sink::Finished => unreachable!("the recorder is finished"),
         }
     }
