@@ -382,37 +382,9 @@ impl WheelRailModel {
     }
 
     /// [`Self::wheel_forces`] of wheelset `wheelset` (0-based) with a run's
-    /// memory.
-    #[allow(clippy::too_many_arguments)]
-    pub fn wheel_forces_in_run(
-        &self,
-        memory: &mut ContactMemory,
-        wheelset: usize,
-        side: Side,
-        s_m: f64,
-        motion: &WheelsetMotion,
-        rail: &RailMotion,
-        speed_m_s: f64,
-        curvature_1_per_m: f64,
-    ) -> Result<WheelForces, ContactError> {
-        let mut out = WheelForces::default();
-        self.wheel_forces_in_run_into(
-            memory,
-            wheelset,
-            side,
-            s_m,
-            motion,
-            rail,
-            speed_m_s,
-            curvature_1_per_m,
-            &mut out,
-        )?;
-        Ok(out)
-    }
-
-    /// [`Self::wheel_forces_in_run`] written into `out` (the time loop's
-    /// record of the wheel, without the copies of a returned record of
-    /// some 2 kB); on an error `out` holds what was evaluated so far.
+    /// memory, written into `out` (the time loop's record of the wheel,
+    /// without the copies of a returned record of some 2 kB); on an error
+    /// `out` holds what was evaluated so far.
     #[allow(clippy::too_many_arguments)]
     pub fn wheel_forces_in_run_into(
         &self,

@@ -123,6 +123,27 @@ struct ChannelState {
     messages: u64,
 }
 
+impl ChannelState {
+    /// The header of the channel's next message at `log_time_ns`, both its
+    /// log and publish time. Sequence numbers count from 1: MCAP reserves
+    /// 0 for "not assigned".
+    fn next_header(&mut self, log_time_ns: u64) -> MessageHeader {
+        self.sequence = self.sequence.wrapping_add(1);
+        MessageHeader {
+            channel_id: self.id,
+            sequence: self.sequence,
+            log_time: log_time_ns,
+            publish_time: log_time_ns,
+        }
+    }
+
+    /// Counts a message written at `log_time_ns`.
+    fn written(&mut self, log_time_ns: u64) {
+        self.last_log_time_ns = Some(log_time_ns);
+        self.messages += 1;
+    }
+}
+
 /// Counts of what a finished recording holds.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RecordingSummary {
@@ -421,14 +442,7 @@ impl<W: Write + Seek> McapRecorder<W> {
         // Encoded straight into the chunk (or the writer thread's batch):
         // no copy of the message on the way.
         let channel = &mut self.channels[topic.index];
-        // Sequence numbers count from 1: MCAP reserves 0 for "not assigned".
-        channel.sequence = channel.sequence.wrapping_add(1);
-        let header = MessageHeader {
-            channel_id: channel.id,
-            sequence: channel.sequence,
-            log_time: log_time_ns,
-            publish_time: log_time_ns,
-        };
+        let header = channel.next_header(log_time_ns);
         let tap = &mut self.tap;
         let topic_name = &channel.topic;
         self.writer.message_with(
@@ -440,8 +454,7 @@ impl<W: Write + Seek> McapRecorder<W> {
                 }
             },
         )?;
-        channel.last_log_time_ns = Some(log_time_ns);
-        channel.messages += 1;
+        channel.written(log_time_ns);
         Ok(())
     }
 
@@ -474,20 +487,12 @@ impl<W: Write + Seek> McapRecorder<W> {
     /// Writes the message in `self.buffer` on channel `index`.
     fn write_buffer(&mut self, index: usize, log_time_ns: u64) -> Result<(), RecordError> {
         let channel = &mut self.channels[index];
-        // Sequence numbers count from 1: MCAP reserves 0 for "not assigned".
-        channel.sequence = channel.sequence.wrapping_add(1);
-        let header = MessageHeader {
-            channel_id: channel.id,
-            sequence: channel.sequence,
-            log_time: log_time_ns,
-            publish_time: log_time_ns,
-        };
+        let header = channel.next_header(log_time_ns);
         self.writer.message(&header, &self.buffer)?;
         if let Some(tap) = &mut self.tap {
             tap(&channel.topic, log_time_ns, &self.buffer);
         }
-        channel.last_log_time_ns = Some(log_time_ns);
-        channel.messages += 1;
+        channel.written(log_time_ns);
         Ok(())
     }
 

@@ -231,25 +231,18 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
 /// The sleepers and rail nodes of a sample as the 3D replay draws them,
 /// appended to `sleepers` and `rails`.
 fn track_view(topics: &TrackTopics, sleepers: &mut Vec<SleeperPose>, rails: &mut Vec<RailNode>) {
-    let info = topics.sampled();
-    sleepers.extend(
-        info.iter()
-            .zip(&topics.states)
-            .map(|(sleeper, st)| SleeperPose {
-                s_m: sleeper.s_m,
-                length_m: sleeper.length_m,
-                z_m: st.z_m,
-                roll_rad: st.roll_rad,
-            }),
-    );
-    rails.extend(
-        info.iter()
-            .zip(&topics.states)
-            .map(|(sleeper, st)| RailNode {
-                s_m: sleeper.s_m,
-                z_m: st.rail_z_m,
-            }),
-    );
+    for (sleeper, st) in topics.sampled().iter().zip(&topics.states) {
+        sleepers.push(SleeperPose {
+            s_m: sleeper.s_m,
+            length_m: sleeper.length_m,
+            z_m: st.z_m,
+            roll_rad: st.roll_rad,
+        });
+        rails.push(RailNode {
+            s_m: sleeper.s_m,
+            z_m: st.rail_z_m,
+        });
+    }
 }
 
 /// The messages of a track with sleepers, of one sample.
