@@ -9,7 +9,10 @@ use mcap::{Attachment, Compression, McapError, WriteOptions};
 
 use super::{RecordedMessage, GIT_COMMIT};
 
+mod chunked;
 mod sink;
+
+use chunked::ChunkedWriter;
 
 use sink::{Sink, WriterThread};
 
@@ -118,6 +121,27 @@ struct ChannelState {
     sequence: u32,
     last_log_time_ns: Option<u64>,
     messages: u64,
+}
+
+impl ChannelState {
+    /// The header of the channel's next message at `log_time_ns`, both its
+    /// log and publish time. Sequence numbers count from 1: MCAP reserves
+    /// 0 for "not assigned".
+    fn next_header(&mut self, log_time_ns: u64) -> MessageHeader {
+        self.sequence = self.sequence.wrapping_add(1);
+        MessageHeader {
+            channel_id: self.id,
+            sequence: self.sequence,
+            log_time: log_time_ns,
+            publish_time: log_time_ns,
+        }
+    }
+
+    /// Counts a message written at `log_time_ns`.
+    fn written(&mut self, log_time_ns: u64) {
+        self.last_log_time_ns = Some(log_time_ns);
+        self.messages += 1;
+    }
 }
 
 /// Counts of what a finished recording holds.
@@ -230,8 +254,15 @@ impl RecorderBuilder {
     /// even a recording finished before its first message says what it is.
     pub fn create<W: Write + Seek>(self, out: W) -> Result<McapRecorder<W>, RecordError> {
         let library = format!("{} {}", self.software_name, env!("CARGO_PKG_VERSION"));
-        let options = write_options("", &library, self.chunk_size_bytes, self.zstd_level);
-        let mut writer = options.create(out)?;
+        // The file `write_options` describes, each chunk compressed in one
+        // call (`chunked`).
+        let mut writer = ChunkedWriter::new(
+            out,
+            "",
+            &library,
+            self.chunk_size_bytes,
+            Some(self.zstd_level),
+        )?;
 
         let meta = |name: &str, entries: &[(&str, &str)]| Metadata {
             name: name.to_owned(),
@@ -408,11 +439,23 @@ impl<W: Write + Seek> McapRecorder<W> {
         message: &M,
     ) -> Result<(), RecordError> {
         self.check_time(topic.index, log_time_ns)?;
-        self.buffer.clear();
-        message
-            .encode(&mut self.buffer)
-            .expect("a Vec grows to fit any message");
-        self.write_buffer(topic.index, log_time_ns)
+        // Encoded straight into the chunk (or the writer thread's batch):
+        // no copy of the message on the way.
+        let channel = &mut self.channels[topic.index];
+        let header = channel.next_header(log_time_ns);
+        let tap = &mut self.tap;
+        let topic_name = &channel.topic;
+        self.writer.message_with(
+            &header,
+            &mut |buf| message.encode(buf).expect("a Vec grows to fit any message"),
+            &mut |data| {
+                if let Some(tap) = tap {
+                    tap(topic_name, log_time_ns, data);
+                }
+            },
+        )?;
+        channel.written(log_time_ns);
+        Ok(())
     }
 
     /// Writes one `std_msgs/msg/String` holding `text` on `topic` at
@@ -444,20 +487,12 @@ impl<W: Write + Seek> McapRecorder<W> {
     /// Writes the message in `self.buffer` on channel `index`.
     fn write_buffer(&mut self, index: usize, log_time_ns: u64) -> Result<(), RecordError> {
         let channel = &mut self.channels[index];
-        // Sequence numbers count from 1: MCAP reserves 0 for "not assigned".
-        channel.sequence = channel.sequence.wrapping_add(1);
-        let header = MessageHeader {
-            channel_id: channel.id,
-            sequence: channel.sequence,
-            log_time: log_time_ns,
-            publish_time: log_time_ns,
-        };
+        let header = channel.next_header(log_time_ns);
         self.writer.message(&header, &self.buffer)?;
         if let Some(tap) = &mut self.tap {
             tap(&channel.topic, log_time_ns, &self.buffer);
         }
-        channel.last_log_time_ns = Some(log_time_ns);
-        channel.messages += 1;
+        channel.written(log_time_ns);
         Ok(())
     }
 
@@ -510,8 +545,7 @@ impl<W: Write + Seek> McapRecorder<W> {
         }
         self.write_metadata("run", run)?;
         let mut writer = std::mem::replace(&mut self.writer, Sink::Finished).into_writer()?;
-        let summary = writer.finish()?;
-        let stats = summary.stats.unwrap_or_default();
+        let stats = writer.finish()?;
         let result = RecordingSummary {
             message_count: stats.message_count,
             messages_per_topic: self
