@@ -29,9 +29,8 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
-    gap_minimum, height_derivatives, ContactGeometry, ContactPoint, ContactTable, RailPiece,
-    RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions,
-    WheelsetPose,
+    gap_minimum, ContactGeometry, ContactPoint, ContactTable, RailPiece, RailPieceKind, RailSide,
+    RolledPose, Side, TableGrid, TableSide, WheelsetDimensions, WheelsetPose,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -430,6 +429,14 @@ fn height_walking(profile: &Profile, u_m: f64, cursor: &Cell<usize>) -> Option<f
     z
 }
 
+/// [`Profile::derivatives_at_walking`] with its cursor in a [`Cell`].
+fn derivatives_walking(profile: &Profile, u_m: f64, cursor: &Cell<usize>) -> Option<[f64; 3]> {
+    let mut c = cursor.get();
+    let shape = profile.derivatives_at_walking(u_m, &mut c);
+    cursor.set(c);
+    shape
+}
+
 /// [`Profile::shape_at_walking`] with its cursor in a [`Cell`].
 fn shape_walking(profile: &Profile, u_m: f64, cursor: &Cell<usize>) -> Option<[f64; 3]> {
     let mut c = cursor.get();
@@ -532,18 +539,14 @@ impl<'a> BlendedHead<'a> {
     /// apart, the interpolant's minimum jumping from one to the other as
     /// the pose moves, and with it the patch's curvatures and so its force.
     pub fn gap_derivatives(&self, u: f64) -> Option<[f64; 3]> {
-        let [zw, slope_w, kappa_w] = shape_walking(self.geometry.wheel(), u, &self.cursors[0])?;
+        let [zw, dzw, ddzw] = derivatives_walking(self.geometry.wheel(), u, &self.cursors[0])?;
         let (y, z) = self
             .geometry
             .wheel_point_of_height(self.side, &self.pose, u, zw);
         let s = self.side.sign();
         let ur = s * y - self.lateral_offset_m;
         let shape = |k: usize| {
-            self.pieces[k].and_then(|p| {
-                let [zr, slope, kappa] = shape_walking(&p.profile, ur, &self.cursors[1 + k])?;
-                let (dz, ddz) = height_derivatives(slope, kappa);
-                Some([zr, dz, ddz])
-            })
+            self.pieces[k].and_then(|p| derivatives_walking(&p.profile, ur, &self.cursors[1 + k]))
         };
         let w = self.w;
         // As `height`: the stations' heights blended, or one station's
@@ -554,7 +557,6 @@ impl<'a> BlendedHead<'a> {
             (None, Some(b)) => [b[0] - (1.0 - w) * ABSENT_HEAD_DROP_M, b[1], b[2]],
             (None, None) => return None,
         };
-        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
         let (sp, cp) = (self.pose.sin_roll, self.pose.cos_roll);
         let dur = s * (cp * s - sp * dzw);
         let ddur = -s * sp * ddzw;
@@ -661,19 +663,6 @@ pub struct HeadStrip {
     pub wheel_rolling_curvature_per_m: f64,
 }
 
-/// The vertical gap of wheel profile point `u` over the blend of the head
-/// with piece indices `pieces` at the two stations of `geom` ([`BlendedHead`]).
-pub fn blended_gap_at(
-    geom: [&ContactGeometry; 2],
-    side: Side,
-    relative: &RolledPose,
-    pieces: [Option<usize>; 2],
-    w: f64,
-    u: f64,
-) -> Option<f64> {
-    BlendedHead::new(geom, side, relative, pieces, w)?.gap_m(u)
-}
-
 /// A contact point on the blended surface of two stations.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct BlendedPoint {
@@ -687,26 +676,27 @@ pub struct BlendedPoint {
     pub pieces: [Option<usize>; 2],
 }
 
-/// Two seeds of the same head are one contact point when the blended gap
-/// between them nowhere rises more than this above the higher of the two
-/// [m]: a ridge this low is no separate minimum (its prominence would give
-/// the point a vanishing share of the overlap).
-const SAME_BASIN_RIDGE_M: f64 = 1.0e-7;
+/// Two seeds of the same head reached one minimum when their places on the
+/// wheel are closer than this [m]: [`gap_minimum`] places a minimum within
+/// a nanometre, and distinct minima of the fitted shapes' gap lie farther
+/// apart than a micrometre (between two minima that close the gap rises by
+/// their curvature times the square of the distance, under 1e-12 m). Every
+/// other minimum is a point of its own, however shallow its basin: the
+/// wheel–rail model shares the overlap of an interpenetration region among
+/// its minima by their prominences over the saddles between them
+/// (`region_depths`), continuously as a minimum is born or dies, but only
+/// if no minimum is dropped while it still has a prominence. (Before, two
+/// minima within 1 mm, or whose gap between rose less than 0.1 µm above
+/// the higher, were one point, the deeper: on the trailing turnout's
+/// approach (s = 113.09 m) the nearly conformal tread's two lobes, 0.2 µm
+/// apart in depth, were merged and parted step by step, and the wheel's
+/// force jumped by up to 17 kN.)
+const SAME_MINIMUM_M: f64 = 1.0e-6;
 
-/// Two minima of the same head closer than this on the wheel are one
-/// contact point, the deeper [m]. The search's minima are those of the
-/// profiles' fitted shapes ([`BlendedHead::gap_derivatives`]), which have
-/// no twins at the 0.1 mm point spacing the interpolant's ripple makes; a
-/// guard all the same: counted as two, each would take about half the
-/// overlap and the force would drop by some 30 % where they part. A real
-/// second contact on one head (the two lobes of a nearly conformal tread
-/// contact) lies several millimetres away; a contact patch is millimetres
-/// wide.
-const SAME_POINT_DISTANCE_M: f64 = 1.0e-3;
-
-/// Samples of the gap between two seeds when deciding whether they share a
-/// basin.
-const BASIN_SAMPLES: usize = 6;
+/// Intervals of the fitted gap's slope sampled between two points of one
+/// head when looking for a minimum between them that no seed reached
+/// ([`RailsAlongTrack::blend_points`]).
+const BETWEEN_SAMPLES: usize = 8;
 
 /// Most points on one blended surface.
 pub const MAX_BLENDED_POINTS: usize = 8;
@@ -720,7 +710,7 @@ impl RailsAlongTrack {
     /// stations ([`BlendedHead`]), where the wheel's and the head's fitted
     /// tangents are parallel ([`BlendedHead::gap_derivatives`],
     /// [`gap_minimum`], the search of plain track); seeds that reach the
-    /// same minimum give one point. The rails are undisplaced in `relative` (the pose relative
+    /// same minimum give one point ([`SAME_MINIMUM_M`]). The rails are undisplaced in `relative` (the pose relative
     /// to the rail); `rail_lateral_m` is added to the points' track
     /// positions. Continuous in `w` and in the pose: a head that one station
     /// lacks rises into reach, a point changing its place on the wheel
@@ -767,21 +757,17 @@ impl RailsAlongTrack {
                 }) else {
                     continue;
                 };
-                let gap = |u: f64| head.gap_m(u);
                 let Some((u, g)) = head_minimum(&head, seed.wheel_y_m) else {
                     continue;
                 };
-                // One basin, one point: keep the deeper.
-                if let Some(k) = out[..n].iter().position(|q| {
-                    q.pieces == pieces
-                        && ((q.point.wheel_y_m - u).abs() < SAME_POINT_DISTANCE_M
-                            || same_basin(&gap, (q.point.wheel_y_m, q.gap_m), (u, g)))
-                }) {
-                    if g < out[k].gap_m {
-                        out[k].gap_m = g;
-                        out[k].point.wheel_y_m = u;
-                    }
-                } else if n < MAX_BLENDED_POINTS {
+                // One minimum, one point.
+                if out[..n]
+                    .iter()
+                    .any(|q| q.pieces == pieces && (q.point.wheel_y_m - u).abs() < SAME_MINIMUM_M)
+                {
+                    continue;
+                }
+                if n < MAX_BLENDED_POINTS {
                     out[n] = BlendedPoint {
                         gap_m: g,
                         point: ContactPoint::default(),
@@ -790,6 +776,62 @@ impl RailsAlongTrack {
                     };
                     out[n].point.wheel_y_m = u;
                     heads[n] = Some(head);
+                    n += 1;
+                }
+            }
+        }
+        // The minima no seed reached between two it did on one head (the
+        // flat basin of a nearly conformal tread lobe can hold two fitted
+        // minima half a millimetre apart, the seeds all reaching one or the
+        // other): where the fitted gap's slope turns from negative to
+        // positive between two adjacent points. Without them a minimum that
+        // holds a share of its region's overlap came and went with the
+        // seeds (on the trailing turnout's approach at s = 113.09 m the
+        // right wheel's force dropped by 17 kN for one step).
+        let found = n;
+        for i in 0..found {
+            let (ui, pieces) = (out[i].point.wheel_y_m, out[i].pieces);
+            // The next point on the same head along the wheel.
+            let Some(j) = (0..found)
+                .filter(|&j| out[j].pieces == pieces && out[j].point.wheel_y_m > ui)
+                .min_by(|&a, &b| out[a].point.wheel_y_m.total_cmp(&out[b].point.wheel_y_m))
+            else {
+                continue;
+            };
+            let Some(head) = heads[i].clone() else {
+                continue;
+            };
+            let uj = out[j].point.wheel_y_m;
+            let mut falling = None;
+            for k in 1..BETWEEN_SAMPLES {
+                let u = ui + (uj - ui) * k as f64 / BETWEEN_SAMPLES as f64;
+                let Some(d) = head.gap_derivatives(u) else {
+                    falling = None;
+                    continue;
+                };
+                if d[1] < 0.0 {
+                    falling = Some(u);
+                    continue;
+                }
+                let Some(from) = falling.take() else {
+                    continue;
+                };
+                let Some((u, g)) = gap_minimum(|x| head.gap_derivatives(x), from) else {
+                    continue;
+                };
+                let new = out[..n]
+                    .iter()
+                    .all(|q| q.pieces != pieces || (q.point.wheel_y_m - u).abs() >= SAME_MINIMUM_M);
+                if new && n < MAX_BLENDED_POINTS {
+                    out[n] = BlendedPoint {
+                        gap_m: g,
+                        point: ContactPoint {
+                            wheel_y_m: u,
+                            ..ContactPoint::default()
+                        },
+                        ..out[i]
+                    };
+                    heads[n] = Some(head.clone());
                     n += 1;
                 }
             }
@@ -816,16 +858,6 @@ impl RailsAlongTrack {
         out[..kept].sort_by(|x, y| x.point.wheel_y_m.total_cmp(&y.point.wheel_y_m));
         kept
     }
-}
-
-/// Whether the gap `f` has no ridge between the minima `p` and `q` (place,
-/// gap) higher than [`SAME_BASIN_RIDGE_M`] above the higher of the two.
-fn same_basin(f: &impl Fn(f64) -> Option<f64>, p: (f64, f64), q: (f64, f64)) -> bool {
-    let level = p.1.max(q.1) + SAME_BASIN_RIDGE_M;
-    (1..BASIN_SAMPLES).all(|k| {
-        let u = p.0 + (q.0 - p.0) * k as f64 / BASIN_SAMPLES as f64;
-        f(u).is_some_and(|g| g <= level)
-    })
 }
 
 /// The contact point's place on `head` from a seed at `u0`, and its gap:

@@ -712,9 +712,8 @@ impl ContactGeometry {
 }
 
 mod search;
-pub use search::gap_minimum;
 pub(crate) use search::golden_section_minimum;
-pub(crate) use search::height_derivatives;
+pub use search::{gap_minimum, gap_ridge};
 
 mod table;
 pub use table::{ContactTable, TableGrid, TableSide};

@@ -72,6 +72,11 @@ pub struct Profile {
     /// Signed curvature of the curve `z(u)`, `z'' / (1 + z'²)^1.5` (1/m):
     /// positive where the curve bends upwards (concave seen from above).
     curvature_per_m: std::sync::Arc<[f64]>,
+    /// The fitted shape's derivatives at each point, `[z', z'']`: `tan θ`
+    /// and `κ (1 + z'²)^1.5`, computed once here for the contact searches
+    /// ([`Self::derivatives_at_walking`]), which took a tangent and a square
+    /// root at each of their evaluations.
+    derivatives: std::sync::Arc<[[f64; 2]]>,
     /// Index of the search for a point's interval (the hot path of every
     /// contact evaluation; a binary search over all points cost a quarter of
     /// a moving-mass run).
@@ -232,6 +237,14 @@ impl Profile {
                 )
             })
             .collect();
+        let derivatives: Vec<[f64; 2]> = slope_tan
+            .iter()
+            .zip(&curvature_per_m)
+            .map(|(&t, &kappa)| {
+                let q = 1.0 + t * t;
+                [t, kappa * q * q.sqrt()]
+            })
+            .collect();
         let buckets = Buckets::new(&u_m);
         Ok(Self {
             name,
@@ -241,6 +254,7 @@ impl Profile {
             slope_rad: slope_rad.into(),
             cubics: cubics.into(),
             curvature_per_m: curvature_per_m.into(),
+            derivatives: derivatives.into(),
         })
     }
 
@@ -495,6 +509,32 @@ impl Profile {
             self.cubics[i].eval(u_m),
             lerp(&self.slope_rad),
             lerp(&self.curvature_per_m),
+        ])
+    }
+
+    /// Height and the fitted shape's first two derivatives at `u`, `[z (m),
+    /// z', z'' (1/m)]`: the interpolant's height ([`Self::height_m`], the
+    /// same bits) and, interpolated linearly between the points, `z' = tan θ`
+    /// and `z'' = κ (1 + z'²)^1.5` of the local fits at the points (the
+    /// tangent and curvature of [`Self::shape_at`], turned into derivatives
+    /// at the points rather than at each `u`: no trigonometry here). The
+    /// contact searches' gap derivatives (`ContactGeometry::gap_derivatives`
+    /// and the turnout's blended heads); the interval walked from `cursor`
+    /// as in [`Self::height_m_walking`]. `None` outside the lateral range.
+    #[inline]
+    pub fn derivatives_at_walking(&self, u_m: f64, cursor: &mut usize) -> Option<[f64; 3]> {
+        let (lo, hi) = self.lateral_range_m();
+        if !(lo..=hi).contains(&u_m) {
+            return None;
+        }
+        let i = self.interval_walking(u_m, cursor);
+        let cubic = &self.cubics[i];
+        let t = ((u_m - cubic.u0_m) * cubic.inverse_h_per_m).clamp(0.0, 1.0);
+        let (a, b) = (self.derivatives[i], self.derivatives[i + 1]);
+        Some([
+            cubic.eval(u_m),
+            a[0] + t * (b[0] - a[0]),
+            a[1] + t * (b[1] - a[1]),
         ])
     }
 

@@ -41,13 +41,13 @@
 //! station pair in use, so plain track costs what it did before.
 
 use crate::contact::along_track::{
-    blended_gap_at, Blend, BlendedPoint, RailsAlongTrack, StationContact, MAX_BLENDED_POINTS,
+    Blend, BlendedHead, BlendedPoint, RailsAlongTrack, StationContact, MAX_BLENDED_POINTS,
 };
 use crate::contact::fastsim::Creepages;
 use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::geometry::{
-    ContactPoint, RailDisplacement, RailPieceKind, RolledPose, Side, WheelsetPose, MAX_POINTS,
-    SEED_CAPACITY,
+    gap_ridge, ContactGeometry, ContactPoint, RailDisplacement, RailPieceKind, RolledPose, Side,
+    WheelsetPose, MAX_POINTS, SEED_CAPACITY,
 };
 use crate::contact::hertz::{CombinedMaterial, HertzGeometry, NormalModel};
 use crate::contact::tangential::{creep_forces_of_patch, TangentialModel};
@@ -246,9 +246,28 @@ struct Candidate {
     weight: f64,
 }
 
-/// Samples of the gap between two candidates when deciding whether they lie
-/// in one interpenetration region.
+/// Intervals of the fitted gap's slope sampled between two candidates when
+/// finding the saddle between them ([`region_ridge`]).
 const REGION_SAMPLES: usize = 8;
+
+/// The saddle of the gap over the head `pieces` (blended with weight `w`
+/// between the stations of `geometries`) between the wheel positions `u_a`
+/// and `u_b` of two candidates on it ([`gap_ridge`] of the fitted shapes'
+/// gap, [`BlendedHead::gap_derivatives`]): `+∞` where the head is not
+/// there.
+fn region_ridge(
+    geometries: [&ContactGeometry; 2],
+    side: Side,
+    relative: &RolledPose,
+    pieces: [Option<usize>; 2],
+    w: f64,
+    u_a: f64,
+    u_b: f64,
+) -> f64 {
+    BlendedHead::new(geometries, side, relative, pieces, w).map_or(f64::INFINITY, |head| {
+        gap_ridge(|u| head.gap_derivatives(u), u_a, u_b, REGION_SAMPLES)
+    })
+}
 
 /// One contact point's result, for recording.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -666,8 +685,8 @@ impl WheelRailModel {
             roll_rad: motion.roll_rad - rail.roll_rad,
         });
         let geometries = [&sections[0].geometry, &sections[1].geometry];
-        let gap_at = |c: &Candidate, u: f64| -> Option<f64> {
-            blended_gap_at(geometries, side, &relative, c.pieces, w, u)
+        let ridge_at = |c: &Candidate, u_a: f64, u_b: f64| -> f64 {
+            region_ridge(geometries, side, &relative, c.pieces, w, u_a, u_b)
         };
         if self.normal == NormalModel::KikPiotrowski {
             self.region_forces(
@@ -682,7 +701,7 @@ impl WheelRailModel {
             )?;
             return Ok(());
         }
-        let depth = region_depths(candidates, &loci, gap_at);
+        let depth = region_depths(candidates, &loci, ridge_at);
         for (slot, c) in candidates.iter().enumerate() {
             let Some(point) = self.point_force(
                 c,

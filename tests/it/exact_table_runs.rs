@@ -90,3 +90,74 @@ fn voided_crossing_with_fastsim_finds_its_equilibrium() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::metadata(&out).unwrap().len() > 0);
 }
+
+/// The right wheel's Q, step by step, of the leading wheelset between
+/// `from_m` and `to_m` (its position along the route).
+struct WheelQ {
+    from_m: f64,
+    to_m: f64,
+    q_n: Vec<f64>,
+}
+
+impl trackdyn::sim::run::Observer for WheelQ {
+    fn sample(&mut self, s: &trackdyn::sim::run::Sample<'_>) -> Result<(), String> {
+        let sys = s.system;
+        let s_w = sys.wheelset_s_m(0, s.s_m);
+        if (self.from_m..self.to_m).contains(&s_w) {
+            self.q_n.push(sys.wheels[0][1].vertical_force_n());
+        }
+        Ok(())
+    }
+}
+
+/// Issue 19: where the nearly conformal S1002/60E1 tread changes lobe, the
+/// wheel's force goes over from one lobe to the other without a jump. The
+/// trailing turnout's leading right wheel does so at s = 113.09 m (3 m
+/// behind the toe, where the inclination returns to 1:40): a second
+/// minimum of the gap is born 3.5 mm from the first, both overlap, and the
+/// first dies 1.7 ms later. Sampled every step (10 kHz) from 113.0 to
+/// 113.2 m, the largest change of Q from one step to the next was, measured
+/// on 2026-12-18: 22.1 kN on branch `voided10` (the fitted-shape search
+/// with the lobes' sharing on the interpolant's gap, its seeds merging and
+/// parting the old lobe's two fitted minima, its descent giving up at one:
+/// Q peak 84.4 kN); 6.0 kN on main before it (the interpolant's minima; peak
+/// 66.0 kN); 4.4 kN now (the new lobe's share rising over 0.3 ms; peak
+/// 67.5 kN). The bound, 10 kN, lies between a lobe's share going over
+/// continuously and one lost or found with its load.
+#[test]
+fn the_trailing_turnouts_lobe_change_has_no_force_jump() {
+    let mut loaded = trackdyn::scenario::load(
+        &std::path::Path::new(crate::util::ROOT)
+            .join("scenarios/turnout_diverging_trailing_80kmh_coupled.json"),
+    )
+    .unwrap();
+    let run = loaded.scenario.run.as_mut().unwrap();
+    run.duration_s = trackdyn::scenario::Positive(4.075);
+    run.recording_rate_hz = trackdyn::scenario::Positive(1e4);
+    let mut setup = trackdyn::sim::build::build(&loaded).unwrap();
+    let mut q = WheelQ {
+        from_m: 113.0,
+        to_m: 113.2,
+        q_n: Vec::new(),
+    };
+    trackdyn::sim::run::run(
+        &mut setup,
+        &mut q,
+        &mut |_| {},
+        &std::sync::atomic::AtomicBool::new(false),
+    )
+    .unwrap();
+    assert!(q.q_n.len() > 80, "{} steps in the window", q.q_n.len());
+    let (jump, at) = q
+        .q_n
+        .windows(2)
+        .enumerate()
+        .map(|(k, w)| ((w[1] - w[0]).abs(), k))
+        .fold((0.0, 0), |m, x| if x.0 > m.0 { x } else { m });
+    let peak = q.q_n.iter().copied().fold(0.0, f64::max);
+    eprintln!("largest step change {jump:.0} N at step {at}, peak {peak:.0} N");
+    assert!(
+        jump < 10e3,
+        "Q jumped by {jump:.0} N in one step (step {at} of the window)"
+    );
+}

@@ -19,21 +19,39 @@ pub(super) struct SearchScratch {
 /// no step longer than the direct search's sampling step
 /// ([`SEARCH_STEP_M`]), finer than any minimum is wide, so that none is
 /// stepped over, until a sign change of `g'` brackets a minimum; inside the
-/// bracket a Newton step that leaves it is replaced by bisection. The result is a true local minimum (`g'` changes
-/// from negative to positive there) placed within [`MINIMUM_TOLERANCE_M`],
-/// with its gap; `None` when the descent leaves the profiles or does not
-/// converge. From a table point a cell away it takes two to four
-/// evaluations.
+/// bracket, steps of false position on `g'` (the Illinois variant: the
+/// end kept twice has its `g'` halved), bisection where one would leave
+/// it. Not Newton's there: the fitted shapes' `g'` and `g''` are each
+/// interpolated linearly between the profiles' points
+/// ([`crate::contact::profile::Profile::derivatives_at_walking`]), so
+/// `g''` is not the slope of `g'` and Newton's steps overshoot by some
+/// tens of per cent, converging only linearly: on the trailing turnout's
+/// approach (s = 113.1 m) they crossed the minimum a hundred times and the
+/// search gave up. `g'` is piecewise linear, and false position on it
+/// lands within an interval in a step or two. The result is a true local
+/// minimum (`g'` changes from negative to positive there) placed within
+/// [`MINIMUM_TOLERANCE_M`], with its gap; `None` when the descent leaves
+/// the profiles or does not converge. From a table point a cell away it
+/// takes two to four evaluations.
 pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<(f64, f64)> {
     const MAX_ITERATIONS: usize = 100;
     let (mut u, mut d) = (u0, f(u0)?);
-    // g' < 0 at `lo`, > 0 at `hi`.
+    // g' < 0 at `lo`, > 0 at `hi` (the values kept for false position).
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut slope_lo, mut slope_hi) = (0.0, 0.0);
+    // Which end the previous step moved (-1 lo, 1 hi).
+    let mut moved = 0;
     for _ in 0..MAX_ITERATIONS {
         if d[1] < 0.0 {
-            lo = u;
+            if moved == -1 {
+                slope_hi *= 0.5;
+            }
+            (lo, slope_lo, moved) = (u, d[1], -1);
         } else if d[1] > 0.0 {
-            hi = u;
+            if moved == 1 {
+                slope_lo *= 0.5;
+            }
+            (hi, slope_hi, moved) = (u, d[1], 1);
         } else {
             return (d[2] >= 0.0).then_some((u, d[0]));
         }
@@ -41,12 +59,20 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
         if bracketed && hi - lo <= MINIMUM_TOLERANCE_M {
             return Some((u, d[0]));
         }
-        let downhill = -d[1].signum();
-        let newton = -d[1] / d[2];
-        let mut step = if d[2] > 0.0 && newton.abs() <= SEARCH_STEP_M {
-            newton
+        let mut step = if bracketed {
+            let x = lo - slope_lo * (hi - lo) / (slope_hi - slope_lo);
+            if lo < x && x < hi {
+                x - u
+            } else {
+                0.5 * (lo + hi) - u
+            }
         } else {
-            downhill * SEARCH_STEP_M
+            let newton = -d[1] / d[2];
+            if d[2] > 0.0 && newton.abs() <= SEARCH_STEP_M {
+                newton
+            } else {
+                -d[1].signum() * SEARCH_STEP_M
+            }
         };
         if bracketed && !(lo < u + step && u + step < hi) {
             step = 0.5 * (lo + hi) - u;
@@ -70,15 +96,78 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
     None
 }
 
-/// A profile's `z'` and `z''` from its fitted tangent angle and curvature
-/// ([`crate::contact::profile::Profile::shape_at`]): `z' = tan θ`, `z'' =
-/// κ (1 + z'²)^(3/2)`, the power as a product with a square root (`powf`
-/// was a sixth of a moving-mass run).
-#[inline]
-pub(crate) fn height_derivatives(slope_rad: f64, curvature_per_m: f64) -> (f64, f64) {
-    let t = slope_rad.tan();
-    let q = 1.0 + t * t;
-    (t, curvature_per_m * q * q.sqrt())
+/// The saddle of a gap between two of its minima `u_a < u_b` along the
+/// wheel ([`gap_minimum`]'s, of the same `f`: the gap and its first two
+/// derivatives, `None` off the profiles): the gap at the highest maximum
+/// between them, where `g'` changes from positive to negative, the other
+/// kind of place where the fitted tangents are parallel. `g'` is taken
+/// positive just after `u_a` and negative just before `u_b` (minima) and
+/// sampled at `samples − 1` points between; each sign change from positive
+/// to negative is refined (Newton's steps on `g' = 0` inside the bracket,
+/// bisection where one leaves it) to within [`MINIMUM_TOLERANCE_M`]. A
+/// minimum that dies meets its maximum: the two places coincide, and the
+/// saddle goes to the minimum's gap, continuously. `+∞` where `f` is
+/// undefined between the two.
+pub fn gap_ridge(
+    mut f: impl FnMut(f64) -> Option<[f64; 3]>,
+    u_a: f64,
+    u_b: f64,
+    samples: usize,
+) -> f64 {
+    const MAX_ITERATIONS: usize = 60;
+    let at = |k: usize| u_a + (u_b - u_a) * k as f64 / samples as f64;
+    let mut ridge = f64::NEG_INFINITY;
+    // The bracket's left end, where g' > 0 (just after the minimum `u_a`).
+    let mut rising = Some(u_a);
+    for k in 1..=samples {
+        let (u, slope) = if k == samples {
+            (u_b, -1.0)
+        } else {
+            let u = at(k);
+            match f(u) {
+                Some(d) => (u, d[1]),
+                None => return f64::INFINITY,
+            }
+        };
+        if slope > 0.0 {
+            rising = Some(u);
+            continue;
+        }
+        let Some(mut lo) = rising.take() else {
+            continue;
+        };
+        // A maximum in (lo, u]: g' > 0 at `lo`, ≤ 0 at `hi`.
+        let mut hi = u;
+        let mut x = 0.5 * (lo + hi);
+        let mut gap = f64::NEG_INFINITY;
+        for _ in 0..MAX_ITERATIONS {
+            let Some(d) = f(x) else {
+                return f64::INFINITY;
+            };
+            gap = d[0];
+            if d[1] > 0.0 {
+                lo = x;
+            } else {
+                hi = x;
+            }
+            if hi - lo <= MINIMUM_TOLERANCE_M || d[1] == 0.0 {
+                break;
+            }
+            let step = -d[1] / d[2];
+            if d[2] < 0.0 && lo < x + step && x + step < hi {
+                // Within the tolerance of the maximum: its gap is this one's
+                // to `g' step`, under 1e-15 m.
+                if step.abs() <= MINIMUM_TOLERANCE_M {
+                    break;
+                }
+                x += step;
+            } else {
+                x = 0.5 * (lo + hi);
+            }
+        }
+        ridge = ridge.max(gap);
+    }
+    ridge
 }
 
 /// The minimum of `f` on `[a, b]` by golden-section search: the middle of
@@ -327,8 +416,9 @@ impl ContactGeometry {
 
     /// Vertical gap `g` of wheel point `u` over rail piece `k` and the
     /// derivatives `dg/du`, `d²g/du²` along the wheel profile of the gap of
-    /// the profiles' fitted shapes ([`Profile::shape_at`]: the tangents and
-    /// curvatures of the local fits over ±[`crate::contact::profile::FIT_HALF_WIDTH_M`]).
+    /// the profiles' fitted shapes ([`Profile::derivatives_at_walking`]: the
+    /// tangents and curvatures of the local fits over
+    /// ±[`crate::contact::profile::FIT_HALF_WIDTH_M`] at the points).
     /// A zero of this `dg/du` is where the two profiles' fitted tangents are
     /// parallel, the contact condition at the resolution the profiles are
     /// given at; the cubic interpolant's own slope ripples by some 1e-5
@@ -340,7 +430,7 @@ impl ContactGeometry {
     /// `u_r'' = −s sin φ z_w''`): `g' = z' − z_r' u_r'` and `g'' = cos φ
     /// z_w'' − z_r'' u_r'² − z_r' u_r''`, with `z'' = κ (1 + z'²)^1.5`.
     /// `cursors` are the wheel's and the rail's profile intervals of the
-    /// previous evaluation ([`Profile::shape_at_walking`]).
+    /// previous evaluation ([`Profile::derivatives_at_walking`]).
     pub(crate) fn gap_derivatives(
         &self,
         side: Side,
@@ -350,14 +440,12 @@ impl ContactGeometry {
         cursors: &mut [usize; 2],
     ) -> Option<[f64; 3]> {
         let piece = self.rail_side(side).pieces.get(k)?;
-        let [zw, slope_w, kappa_w] = self.wheel.shape_at_walking(u, &mut cursors[0])?;
+        let [zw, dzw, ddzw] = self.wheel.derivatives_at_walking(u, &mut cursors[0])?;
         let s = side.sign();
         let (sp, cp) = (pose.sin_roll, pose.cos_roll);
         let (y, z) = self.wheel_point_of_height(side, pose, u, zw);
         let ur = s * y - piece.lateral_offset_m;
-        let [zr, slope_r, kappa_r] = piece.profile.shape_at_walking(ur, &mut cursors[1])?;
-        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
-        let (dzr, ddzr) = height_derivatives(slope_r, kappa_r);
+        let [zr, dzr, ddzr] = piece.profile.derivatives_at_walking(ur, &mut cursors[1])?;
         let dur = s * (cp * s - sp * dzw);
         let ddur = -s * sp * ddzw;
         let dz = sp * s + cp * dzw;

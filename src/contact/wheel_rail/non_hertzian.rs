@@ -62,12 +62,13 @@ impl WheelRailModel {
         kin: &WheelKinematics<'_>,
         out: &mut WheelForces,
     ) -> Result<(), ContactError> {
-        let gap_at = |c: &Candidate, u: f64| -> Option<f64> {
-            blended_gap_at(geometries, side, relative, c.pieces, w, u)
+        let ridge_at = |c: &Candidate, u_a: f64, u_b: f64| -> f64 {
+            region_ridge(geometries, side, relative, c.pieces, w, u_a, u_b)
         };
+        let mut saddles = [f64::NEG_INFINITY; MAX_FORCE_POINTS];
         let mut start = 0;
         while start < candidates.len() {
-            let (end, _) = region_end(candidates, loci, &gap_at, start);
+            let (end, _) = region_end(candidates, loci, &ridge_at, start, &mut saddles);
             let region = &candidates[start..end];
             let head = BlendedHead::new(geometries, side, relative, region[0].pieces, w);
             if let Some(head) = head {

@@ -310,53 +310,90 @@ pub(super) fn yaw_loci(
 /// S1002/60E1 tread has two shallow minima in one). Counting each minimum
 /// with its full depth would make a minimum born inside an overlapping
 /// region enter at once with a deep penetration, and the force jump.
-/// Instead each minimum of a region takes its depth below the region's
-/// highest saddle, `p_i = L − g_i`, plus a share of the overlap common to
-/// all, `−L`, in proportion to that depth: `δ_i = p_i + (p_i / Σp) (−L)`.
-/// This is continuous when a minimum is born or dies (p = 0), when two
-/// regions merge (L = 0) and when the deepest minimum changes. `gap_at`
-/// is the gap at a wheel position between a candidate and the next.
+/// Instead the region's overlap is shared among its minima by their
+/// prominences: split at its highest saddle `L`, each part's minima take
+/// their depths below `L` (a part of one minimum `p_i = L − g_i`, a part of
+/// several split again at its own highest saddle, the same way), and the
+/// overlap above the saddle, `−L` (`T − L` below a part's own top `T`), is
+/// added in proportion to those depths: for two minima `δ_i = p_i + (p_i /
+/// Σp) (−L)`. This is continuous when a minimum is born or dies (it meets
+/// the lower of its two saddles, below which it alone lies: its depth there
+/// goes to zero, and every share of it with it), when two regions merge
+/// (L = 0), when the deepest minimum changes and when two saddles change
+/// their order (at equal saddles both splits share alike), provided the
+/// saddles are those of the gap whose minima the candidates are.
+/// `ridge_at(c, u_a, u_b)` is the saddle of the gap over candidate `c`'s
+/// head between its place `u_a` and the next candidate's `u_b`: the
+/// minima are those of the profiles' fitted shapes (where the fitted
+/// tangents are parallel, [`crate::contact::geometry::gap_minimum`]), and
+/// so is the saddle, the gap at the fitted shapes' maximum between them
+/// ([`crate::contact::geometry::gap_ridge`]). (The highest sample of the
+/// interpolant's gap between the two, the saddle before, is another gap's:
+/// where a fitted minimum died the interpolant could still have a basin
+/// there. With one level for a whole region, the highest saddle, a minimum
+/// dying at a lower saddle of a region of three left with its load.)
 pub(super) fn region_depths(
     candidates: &[Candidate],
     loci: &[YawLocus; MAX_FORCE_POINTS],
-    gap_at: impl Fn(&Candidate, f64) -> Option<f64>,
+    ridge_at: impl Fn(&Candidate, f64, f64) -> f64,
 ) -> [f64; MAX_FORCE_POINTS] {
     let mut depth = [0.0f64; MAX_FORCE_POINTS];
+    let mut saddles = [f64::NEG_INFINITY; MAX_FORCE_POINTS];
+    let mut gaps = [0.0f64; MAX_FORCE_POINTS];
     let n = candidates.len();
+    for (g, c) in gaps.iter_mut().zip(candidates) {
+        *g = c.gap;
+    }
     let mut start = 0;
     while start < n {
-        let (end, saddle) = region_end(candidates, loci, &gap_at, start);
-        if end - start == 1 {
-            depth[start] = (-candidates[start].gap).max(0.0);
-        } else {
-            let level = saddle.min(0.0);
-            // Prominences first (in `depth`, no allocation in the step).
-            for k in start..end {
-                depth[k] = (level - candidates[k].gap).max(0.0);
-            }
-            let total: f64 = depth[start..end].iter().sum();
-            for d in &mut depth[start..end] {
-                let share = if total > 0.0 {
-                    *d / total
-                } else {
-                    1.0 / (end - start) as f64
-                };
-                *d += share * (-level);
-            }
-        }
+        let (end, _) = region_end(candidates, loci, &ridge_at, start, &mut saddles);
+        shared_depths(
+            &gaps[start..end],
+            &saddles[start..end - 1],
+            0.0,
+            &mut depth[start..end],
+        );
         start = end;
     }
     depth
 }
 
+/// The depths of the minima `gaps` of one region (or part of one) below
+/// its top `top`, `saddles[k]` between minima `k` and `k + 1`
+/// ([`region_depths`]).
+fn shared_depths(gaps: &[f64], saddles: &[f64], top: f64, out: &mut [f64]) {
+    let n = gaps.len();
+    if n == 1 {
+        out[0] = (top - gaps[0]).max(0.0);
+        return;
+    }
+    let k = (0..n - 1).fold(0, |k, i| if saddles[i] > saddles[k] { i } else { k });
+    let level = saddles[k].min(top);
+    shared_depths(&gaps[..=k], &saddles[..k], level, &mut out[..=k]);
+    shared_depths(&gaps[k + 1..], &saddles[k + 1..], level, &mut out[k + 1..]);
+    let total: f64 = out.iter().sum();
+    let above = top - level;
+    for d in out.iter_mut() {
+        let share = if total > 0.0 {
+            *d / total
+        } else {
+            1.0 / n as f64
+        };
+        *d += share * above;
+    }
+}
+
 /// The interpenetration region that starts at candidate `start`: the
 /// candidate after its last, and the highest saddle of the gap between its
-/// candidates (−∞ for a region of one).
+/// candidates (−∞ for a region of one); `saddles[k]` the saddle between
+/// candidates `k` and `k + 1` of the region. `ridge_at` as in
+/// [`region_depths`].
 pub(super) fn region_end(
     candidates: &[Candidate],
     loci: &[YawLocus; MAX_FORCE_POINTS],
-    gap_at: &impl Fn(&Candidate, f64) -> Option<f64>,
+    ridge_at: &impl Fn(&Candidate, f64, f64) -> f64,
     start: usize,
+    saddles: &mut [f64; MAX_FORCE_POINTS],
 ) -> (usize, f64) {
     let n = candidates.len();
     // Extend the region while the next candidate overlaps through.
@@ -371,13 +408,13 @@ pub(super) fn region_end(
         }
         // The yaw's gap change between the two, as at the points.
         let shift = 0.5 * (loci[end - 1].gap_change_m + loci[end].gap_change_m);
-        let ridge = (1..REGION_SAMPLES).fold(ga.max(gb), |m, k| {
-            let u = a.wheel_y_m + (b.wheel_y_m - a.wheel_y_m) * k as f64 / REGION_SAMPLES as f64;
-            m.max(gap_at(ca, u).map_or(f64::INFINITY, |g| g + shift))
-        });
+        let ridge = ga
+            .max(gb)
+            .max(ridge_at(ca, a.wheel_y_m, b.wheel_y_m) + shift);
         if ridge >= 0.0 {
             break;
         }
+        saddles[end - 1] = ridge;
         saddle = saddle.max(ridge);
         end += 1;
     }
