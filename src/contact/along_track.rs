@@ -29,8 +29,8 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
-    gap_minimum, ContactGeometry, ContactPoint, ContactTable, RailPiece, RailPieceKind, RailSide,
-    RolledPose, Side, TableGrid, TableSide, WheelsetDimensions, WheelsetPose,
+    fitted_gap_minimum, ContactGeometry, ContactPoint, ContactTable, RailPiece, RailPieceKind,
+    RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions, WheelsetPose,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -816,7 +816,7 @@ impl RailsAlongTrack {
                 let Some(from) = falling.take() else {
                     continue;
                 };
-                let Some((u, g)) = gap_minimum(|x| head.gap_derivatives(x), from) else {
+                let Some((u, g)) = fitted_gap_minimum(|x| head.gap_derivatives(x), from) else {
                     continue;
                 };
                 let new = out[..n]
@@ -871,7 +871,8 @@ impl RailsAlongTrack {
 /// there: on the irregular paper turnout's switch rail (s = 63.99 m, the
 /// left wheel) the wheel lost its contact for a step and landed at 82 kN.
 fn head_minimum(head: &BlendedHead, u0: f64) -> Option<(f64, f64)> {
-    gap_minimum(|u| head.gap_derivatives(u), u0).or_else(|| local_minimum(&|u| head.gap_m(u), u0))
+    fitted_gap_minimum(|u| head.gap_derivatives(u), u0)
+        .or_else(|| local_minimum(&|u| head.gap_m(u), u0))
 }
 
 /// The minimum of `f` (the interpolant's gap) nearest to `u0` along the

@@ -252,9 +252,14 @@ const REGION_SAMPLES: usize = 8;
 
 /// The saddle of the gap over the head `pieces` (blended with weight `w`
 /// between the stations of `geometries`) between the wheel positions `u_a`
-/// and `u_b` of two candidates on it ([`gap_ridge`] of the fitted shapes'
-/// gap, [`BlendedHead::gap_derivatives`]): `+∞` where the head is not
-/// there.
+/// and `u_b` of two candidates on it: on a turnout (`fitted`), whose
+/// points are the minima of the fitted shapes' gap
+/// ([`crate::contact::geometry::fitted_gap_minimum`]), that gap's
+/// ([`gap_ridge`] of [`BlendedHead::gap_derivatives`]); on plain track the
+/// highest of `REGION_SAMPLES − 1` samples of the interpolant's gap between
+/// them (as before; its points, `ContactGeometry::contacts_from_seeds`,
+/// are left as they were). `+∞` where the head is not there.
+#[allow(clippy::too_many_arguments)]
 fn region_ridge(
     geometries: [&ContactGeometry; 2],
     side: Side,
@@ -263,9 +268,17 @@ fn region_ridge(
     w: f64,
     u_a: f64,
     u_b: f64,
+    fitted: bool,
 ) -> f64 {
-    BlendedHead::new(geometries, side, relative, pieces, w).map_or(f64::INFINITY, |head| {
-        gap_ridge(|u| head.gap_derivatives(u), u_a, u_b, REGION_SAMPLES)
+    let Some(head) = BlendedHead::new(geometries, side, relative, pieces, w) else {
+        return f64::INFINITY;
+    };
+    if fitted {
+        return gap_ridge(|u| head.gap_derivatives(u), u_a, u_b, REGION_SAMPLES);
+    }
+    (1..REGION_SAMPLES).fold(f64::NEG_INFINITY, |m, k| {
+        let u = u_a + (u_b - u_a) * k as f64 / REGION_SAMPLES as f64;
+        m.max(head.gap_m(u).unwrap_or(f64::INFINITY))
     })
 }
 
@@ -685,8 +698,9 @@ impl WheelRailModel {
             roll_rad: motion.roll_rad - rail.roll_rad,
         });
         let geometries = [&sections[0].geometry, &sections[1].geometry];
+        let fitted = self.rails.station_count() > 1;
         let ridge_at = |c: &Candidate, u_a: f64, u_b: f64| -> f64 {
-            region_ridge(geometries, side, &relative, c.pieces, w, u_a, u_b)
+            region_ridge(geometries, side, &relative, c.pieces, w, u_a, u_b, fitted)
         };
         if self.normal == NormalModel::KikPiotrowski {
             self.region_forces(

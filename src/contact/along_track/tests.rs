@@ -85,8 +85,8 @@ fn a_head_one_station_lacks_rises_into_reach_continuously() {
 fn the_gap_derivatives_are_the_blended_fitted_shapes() {
     // A head that only moves between two stations: its gap and its
     // derivatives along the wheel are those of plain track with the head at
-    // the blended position (`ContactGeometry::gap_derivatives`), the gap the
-    // same bits as `gap_m`; and `g'` is the slope of the gap to the
+    // the blended position (`ContactGeometry::gap_derivatives`, to the
+    // interpolation between the points), the gap the same bits as `gap_m`; and `g'` is the slope of the gap to the
     // profiles' resolution (their tangents fitted over ±1 mm against the
     // interpolant's chord over 0.2 mm).
     let (a, b) = (geometry(side(0.0, 0.0)), geometry(side(0.010, 0.002)));
@@ -109,7 +109,13 @@ fn the_gap_derivatives_are_the_blended_fitted_shapes() {
             .gap_derivatives(Side::Left, &rolled, 0, u, &mut [usize::MAX; 2])
             .unwrap();
         for i in 0..3 {
-            let tol = 1e-9 * (1.0 + want[i].abs());
+            // The gap the same; `z'` and `z''` interpolated between the
+            // profiles' points (`Profile::derivatives_at_walking`) where
+            // plain track interpolates the tangent's angle and the
+            // curvature and takes `tan` of them: they differ by the square
+            // of the angle's change over a 0.1 mm interval, some 1e-4 of
+            // `g'` and 1e-3 of `g''` on the flange here at most.
+            let tol = [1e-9, 2e-4, 5e-3][i] * (1.0 + want[i].abs());
             assert!(
                 (d[i] - want[i]).abs() < tol,
                 "u {u}, d{i}: {} against {}",
@@ -170,7 +176,7 @@ fn the_curvature_across_the_patch_is_the_surfaces_relative_curvature() {
         0.0,
     )
     .unwrap();
-    let (u, _) = gap_minimum(|u| head.gap_derivatives(u), -0.015).unwrap();
+    let (u, _) = fitted_gap_minimum(|u| head.gap_derivatives(u), -0.015).unwrap();
     let p = head.point(u).unwrap();
     let piece = &g.rail_side(Side::Left).pieces[0];
     let pointwise = g.wheel().curvature_per_m(u) - piece.profile.curvature_per_m(p.rail_y_m);

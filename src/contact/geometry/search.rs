@@ -19,6 +19,76 @@ pub(super) struct SearchScratch {
 /// no step longer than the direct search's sampling step
 /// ([`SEARCH_STEP_M`]), finer than any minimum is wide, so that none is
 /// stepped over, until a sign change of `g'` brackets a minimum; inside the
+/// bracket a Newton step that leaves it is replaced by bisection. The result is a true local minimum (`g'` changes
+/// from negative to positive there) placed within [`MINIMUM_TOLERANCE_M`],
+/// with its gap; `None` when the descent leaves the profiles or does not
+/// converge. From a table point a cell away it takes two to four
+/// evaluations.
+pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<(f64, f64)> {
+    const MAX_ITERATIONS: usize = 100;
+    let (mut u, mut d) = (u0, f(u0)?);
+    // g' < 0 at `lo`, > 0 at `hi`.
+    let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+    for _ in 0..MAX_ITERATIONS {
+        if d[1] < 0.0 {
+            lo = u;
+        } else if d[1] > 0.0 {
+            hi = u;
+        } else {
+            return (d[2] >= 0.0).then_some((u, d[0]));
+        }
+        let bracketed = lo.is_finite() && hi.is_finite();
+        if bracketed && hi - lo <= MINIMUM_TOLERANCE_M {
+            return Some((u, d[0]));
+        }
+        let downhill = -d[1].signum();
+        let newton = -d[1] / d[2];
+        let mut step = if d[2] > 0.0 && newton.abs() <= SEARCH_STEP_M {
+            newton
+        } else {
+            downhill * SEARCH_STEP_M
+        };
+        if bracketed && !(lo < u + step && u + step < hi) {
+            step = 0.5 * (lo + hi) - u;
+        }
+        if step.abs() <= MINIMUM_TOLERANCE_M {
+            let next = u + step;
+            return f(next).map(|e| (next, e[0]));
+        }
+        // Shorten a step that leaves the profiles.
+        let mut accepted = None;
+        while step.abs() > MINIMUM_TOLERANCE_M {
+            if let Some(e) = f(u + step) {
+                accepted = Some((u + step, e));
+                break;
+            }
+            step *= 0.5;
+        }
+        let (next, e) = accepted?;
+        (u, d) = (next, e);
+    }
+    None
+}
+
+/// A profile's `z'` and `z''` from its fitted tangent angle and curvature
+/// ([`crate::contact::profile::Profile::shape_at`]): `z' = tan θ`, `z'' =
+/// κ (1 + z'²)^(3/2)`, the power as a product with a square root (`powf`
+/// was a sixth of a moving-mass run).
+#[inline]
+pub(crate) fn height_derivatives(slope_rad: f64, curvature_per_m: f64) -> (f64, f64) {
+    let t = slope_rad.tan();
+    let q = 1.0 + t * t;
+    (t, curvature_per_m * q * q.sqrt())
+}
+
+/// [`gap_minimum`] for the turnout's blended heads, whose `g'` and `g''` are
+/// those of [`crate::contact::profile::Profile::derivatives_at_walking`]:
+/// the minimum of a gap along the wheel nearest to `u0` downhill: `f(u)` is
+/// the gap and its first two derivatives (`None` off the profiles).
+/// Newton's steps on `g' = 0` where the gap is convex, else steps downhill;
+/// no step longer than the direct search's sampling step
+/// ([`SEARCH_STEP_M`]), finer than any minimum is wide, so that none is
+/// stepped over, until a sign change of `g'` brackets a minimum; inside the
 /// bracket, steps of false position on `g'` (the Illinois variant: the
 /// end kept twice has its `g'` halved), bisection where one would leave
 /// it. Not Newton's there: the fitted shapes' `g'` and `g''` are each
@@ -33,7 +103,10 @@ pub(super) struct SearchScratch {
 /// [`MINIMUM_TOLERANCE_M`], with its gap; `None` when the descent leaves
 /// the profiles or does not converge. From a table point a cell away it
 /// takes two to four evaluations.
-pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<(f64, f64)> {
+pub fn fitted_gap_minimum(
+    mut f: impl FnMut(f64) -> Option<[f64; 3]>,
+    u0: f64,
+) -> Option<(f64, f64)> {
     const MAX_ITERATIONS: usize = 100;
     let (mut u, mut d) = (u0, f(u0)?);
     // g' < 0 at `lo`, > 0 at `hi` (the values kept for false position).
@@ -57,7 +130,11 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
         }
         let bracketed = lo.is_finite() && hi.is_finite();
         if bracketed && hi - lo <= MINIMUM_TOLERANCE_M {
-            return Some((u, d[0]));
+            // A minimum of the fitted shapes' gap whose fitted curvature is
+            // convex there (as where `g'` is exactly zero): the lerped `g''`
+            // can be negative where the lerped `g'` turns upwards, a place
+            // no Hertz patch fits (its curvature sum across is negative).
+            return (d[2] >= 0.0).then_some((u, d[0]));
         }
         let mut step = if bracketed {
             let x = lo - slope_lo * (hi - lo) / (slope_hi - slope_lo);
@@ -79,7 +156,7 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
         }
         if step.abs() <= MINIMUM_TOLERANCE_M {
             let next = u + step;
-            return f(next).map(|e| (next, e[0]));
+            return f(next).and_then(|e| (e[2] >= 0.0).then_some((next, e[0])));
         }
         // Shorten a step that leaves the profiles.
         let mut accepted = None;
@@ -416,9 +493,8 @@ impl ContactGeometry {
 
     /// Vertical gap `g` of wheel point `u` over rail piece `k` and the
     /// derivatives `dg/du`, `d²g/du²` along the wheel profile of the gap of
-    /// the profiles' fitted shapes ([`Profile::derivatives_at_walking`]: the
-    /// tangents and curvatures of the local fits over
-    /// ±[`crate::contact::profile::FIT_HALF_WIDTH_M`] at the points).
+    /// the profiles' fitted shapes ([`Profile::shape_at`]: the tangents and
+    /// curvatures of the local fits over ±[`crate::contact::profile::FIT_HALF_WIDTH_M`]).
     /// A zero of this `dg/du` is where the two profiles' fitted tangents are
     /// parallel, the contact condition at the resolution the profiles are
     /// given at; the cubic interpolant's own slope ripples by some 1e-5
@@ -430,7 +506,7 @@ impl ContactGeometry {
     /// `u_r'' = −s sin φ z_w''`): `g' = z' − z_r' u_r'` and `g'' = cos φ
     /// z_w'' − z_r'' u_r'² − z_r' u_r''`, with `z'' = κ (1 + z'²)^1.5`.
     /// `cursors` are the wheel's and the rail's profile intervals of the
-    /// previous evaluation ([`Profile::derivatives_at_walking`]).
+    /// previous evaluation ([`Profile::shape_at_walking`]).
     pub(crate) fn gap_derivatives(
         &self,
         side: Side,
@@ -440,12 +516,14 @@ impl ContactGeometry {
         cursors: &mut [usize; 2],
     ) -> Option<[f64; 3]> {
         let piece = self.rail_side(side).pieces.get(k)?;
-        let [zw, dzw, ddzw] = self.wheel.derivatives_at_walking(u, &mut cursors[0])?;
+        let [zw, slope_w, kappa_w] = self.wheel.shape_at_walking(u, &mut cursors[0])?;
         let s = side.sign();
         let (sp, cp) = (pose.sin_roll, pose.cos_roll);
         let (y, z) = self.wheel_point_of_height(side, pose, u, zw);
         let ur = s * y - piece.lateral_offset_m;
-        let [zr, dzr, ddzr] = piece.profile.derivatives_at_walking(ur, &mut cursors[1])?;
+        let [zr, slope_r, kappa_r] = piece.profile.shape_at_walking(ur, &mut cursors[1])?;
+        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
+        let (dzr, ddzr) = height_derivatives(slope_r, kappa_r);
         let dur = s * (cp * s - sp * dzw);
         let ddur = -s * sp * ddzw;
         let dz = sp * s + cp * dzw;
