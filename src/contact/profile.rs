@@ -72,6 +72,10 @@ pub struct Profile {
     /// Signed curvature of the curve `z(u)`, `z'' / (1 + z'²)^1.5` (1/m):
     /// positive where the curve bends upwards (concave seen from above).
     curvature_per_m: std::sync::Arc<[f64]>,
+    /// What [`Self::shape_at_walking`] reads of interval `i` besides its
+    /// cubic, in one record: the differences it interpolates with, each
+    /// the same subtraction as on the arrays above, done once.
+    shape: std::sync::Arc<[ShapeInterval]>,
     /// Index of the search for a point's interval (the hot path of every
     /// contact evaluation; a binary search over all points cost a quarter of
     /// a moving-mass run).
@@ -112,6 +116,18 @@ impl Cubic {
         let c = &self.c;
         ((c[3] * t + c[2]) * t + c[1]) * t + c[0]
     }
+}
+
+/// Interval `[u_i, u_{i+1})` of a profile as [`Profile::shape_at_walking`]
+/// interpolates its slope and curvature: `u_{i+1} − u_i`, and the value at
+/// `u_i` and its change to `u_{i+1}` of each.
+#[derive(Debug, Clone, Copy)]
+struct ShapeInterval {
+    du_m: f64,
+    slope_rad: f64,
+    slope_change_rad: f64,
+    curvature_per_m: f64,
+    curvature_change_per_m: f64,
 }
 
 /// Most points [`Profile::interval_walking`] walks before it looks the
@@ -232,10 +248,20 @@ impl Profile {
                 )
             })
             .collect();
+        let shape: Vec<ShapeInterval> = (0..u_m.len() - 1)
+            .map(|i| ShapeInterval {
+                du_m: u_m[i + 1] - u_m[i],
+                slope_rad: slope_rad[i],
+                slope_change_rad: slope_rad[i + 1] - slope_rad[i],
+                curvature_per_m: curvature_per_m[i],
+                curvature_change_per_m: curvature_per_m[i + 1] - curvature_per_m[i],
+            })
+            .collect();
         let buckets = Buckets::new(&u_m);
         Ok(Self {
             name,
             buckets,
+            shape: shape.into(),
             u_m: u_m.into(),
             z_m: z_m.into(),
             slope_rad: slope_rad.into(),
@@ -481,7 +507,11 @@ impl Profile {
     /// along the profile), the interval found by walking from the
     /// previous one's (`cursor`, as in [`Self::height_m_walking`]): the
     /// same interval, and so the same values bit for bit, without the
-    /// bucket lookup.
+    /// bucket lookup. The slope and curvature are interpolated as
+    /// [`Self::slope_rad`] does, `v_i + t (v_{i+1} − v_i)` with `t = (u −
+    /// u_i) / (u_{i+1} − u_i)`, from the interval's [`ShapeInterval`] (the
+    /// same differences, computed once: the same bits, from one record
+    /// instead of three arrays).
     #[inline]
     pub fn shape_at_walking(&self, u_m: f64, cursor: &mut usize) -> Option<[f64; 3]> {
         let (lo, hi) = self.lateral_range_m();
@@ -489,12 +519,14 @@ impl Profile {
             return None;
         }
         let i = self.interval_walking(u_m, cursor);
-        let t = ((u_m - self.u_m[i]) / (self.u_m[i + 1] - self.u_m[i])).clamp(0.0, 1.0);
-        let lerp = |v: &[f64]| v[i] + t * (v[i + 1] - v[i]);
+        let cubic = &self.cubics[i];
+        let shape = &self.shape[i];
+        // `cubic.u0_m` is `u_i` (`Cubic::new`).
+        let t = ((u_m - cubic.u0_m) / shape.du_m).clamp(0.0, 1.0);
         Some([
-            self.cubics[i].eval(u_m),
-            lerp(&self.slope_rad),
-            lerp(&self.curvature_per_m),
+            cubic.eval(u_m),
+            shape.slope_rad + t * shape.slope_change_rad,
+            shape.curvature_per_m + t * shape.curvature_change_per_m,
         ])
     }
 

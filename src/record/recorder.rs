@@ -447,7 +447,10 @@ impl<W: Write + Seek> McapRecorder<W> {
         let topic_name = &channel.topic;
         self.writer.message_with(
             &header,
-            &mut |buf| message.encode(buf).expect("a Vec grows to fit any message"),
+            // `encode_raw`: `encode` would first add up the message's
+            // length (`encoded_len`, a walk of every field) only to check
+            // that a `Vec` has room, which it always has; the same bytes.
+            &mut |buf| message.encode_raw(buf),
             &mut |data| {
                 if let Some(tap) = tap {
                     tap(topic_name, log_time_ns, data);

@@ -32,6 +32,10 @@ pub struct RunRecorder<'r, W: Write + Seek> {
     units: Vec<UnitSample>,
     /// Scratch: the sleepers and rail nodes the 3D replay draws.
     view: (Vec<SleeperPose>, Vec<RailNode>),
+    /// Scratch: a wheel's `/contact/...` message, refilled at each wheel
+    /// and sample so that its points keep their allocation (the same
+    /// message, the same bytes).
+    contact_msg: WheelRailContact,
 }
 
 /// The topics of a track with sleepers of its own.
@@ -126,6 +130,7 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
             replay: None,
             units: Vec::new(),
             view: (Vec::new(), Vec::new()),
+            contact_msg: WheelRailContact::default(),
         })
     }
 
@@ -175,8 +180,9 @@ impl<'r, W: Write + Seek> RunRecorder<'r, W> {
         for i in 0..vehicle.wheelsets().len() {
             let s_w = sys.wheelset_s_m(i, s.s_m);
             for k in 0..2 {
-                let msg = contact_message(&sys.wheels[i][k], s_w, ts);
-                self.recorder.write(&self.contacts[i][k], t_ns, &msg)?;
+                fill_contact_message(&mut self.contact_msg, &sys.wheels[i][k], s_w, ts);
+                self.recorder
+                    .write(&self.contacts[i][k], t_ns, &self.contact_msg)?;
             }
             let (Some(topic), Some(u)) = (self.moving_mass.get(i), self.units.get(i)) else {
                 continue;
@@ -460,14 +466,40 @@ fn rail_piece(kind: RailPieceKind) -> RailPiece {
 }
 
 /// The message of one wheel: totals and each contact point.
-fn contact_message(
+/// A wheel's `/contact/...` message of a sample, written over `msg` (its
+/// points' vector kept, so that no sample allocates one).
+fn fill_contact_message(
+    msg: &mut WheelRailContact,
     w: &WheelForces,
     s_m: f64,
     ts: Option<prost_types::Timestamp>,
-) -> WheelRailContact {
+) {
     let q = w.vertical_force_n();
     let y = w.lateral_force_n();
-    WheelRailContact {
+    let mut points = std::mem::take(&mut msg.points);
+    points.clear();
+    points.extend(w.points[..w.count].iter().map(|p| ContactPoint {
+        rail_piece: rail_piece(p.rail_piece_kind) as i32,
+        normal_force_n: p.normal_force_n,
+        longitudinal_creep_force_n: p.longitudinal_creep_force_n,
+        lateral_creep_force_n: p.lateral_creep_force_n,
+        spin_moment_n_m: p.spin_moment_nm,
+        longitudinal_creepage: p.creepage_longitudinal,
+        lateral_creepage: p.creepage_lateral,
+        spin_creepage_1_per_m: p.creepage_spin_1_per_m,
+        contact_angle_rad: p.contact_angle_rad,
+        rolling_radius_m: p.rolling_radius_m,
+        wheel_contact_y_m: p.wheel_y_m,
+        rail_contact_y_m: p.rail_y_m,
+        ellipse_a_m: p.semi_axis_a_m,
+        ellipse_b_m: p.semi_axis_b_m,
+        max_pressure_pa: p.max_pressure_pa,
+        penetration_m: p.penetration_m,
+        frictional_power_w: p.frictional_power_w,
+        wear_number_n: wear_number(p),
+        rcf_damage_index: crate::contact::damage::burstow_rcf_damage(wear_number(p)),
+    }));
+    *msg = WheelRailContact {
         timestamp: ts,
         s_m,
         vertical_force_n: q,
@@ -476,31 +508,8 @@ fn contact_message(
         y_over_q: if q > 0.0 { y / q } else { 0.0 },
         rail_vertical_irregularity_m: w.rail_irregularity_m[0],
         rail_lateral_irregularity_m: w.rail_irregularity_m[1],
-        points: w.points[..w.count]
-            .iter()
-            .map(|p| ContactPoint {
-                rail_piece: rail_piece(p.rail_piece_kind) as i32,
-                normal_force_n: p.normal_force_n,
-                longitudinal_creep_force_n: p.longitudinal_creep_force_n,
-                lateral_creep_force_n: p.lateral_creep_force_n,
-                spin_moment_n_m: p.spin_moment_nm,
-                longitudinal_creepage: p.creepage_longitudinal,
-                lateral_creepage: p.creepage_lateral,
-                spin_creepage_1_per_m: p.creepage_spin_1_per_m,
-                contact_angle_rad: p.contact_angle_rad,
-                rolling_radius_m: p.rolling_radius_m,
-                wheel_contact_y_m: p.wheel_y_m,
-                rail_contact_y_m: p.rail_y_m,
-                ellipse_a_m: p.semi_axis_a_m,
-                ellipse_b_m: p.semi_axis_b_m,
-                max_pressure_pa: p.max_pressure_pa,
-                penetration_m: p.penetration_m,
-                frictional_power_w: p.frictional_power_w,
-                wear_number_n: wear_number(p),
-                rcf_damage_index: crate::contact::damage::burstow_rcf_damage(wear_number(p)),
-            })
-            .collect(),
-    }
+        points,
+    };
 }
 
 /// A point's wear number Tγ [N].

@@ -166,6 +166,8 @@ struct WheelMemory {
 pub struct ReplayRecorder {
     settings: ReplaySettings,
     tf: Topic<FrameTransforms>,
+    /// Scratch: the sample's `/tf` message, refilled at each sample.
+    tf_msg: FrameTransforms,
     scene: Topic<SceneUpdate>,
     events: Topic<Log>,
     robot_description: Ros2StringTopic,
@@ -186,6 +188,7 @@ impl ReplayRecorder {
         Ok(Self {
             settings,
             tf: recorder.add_topic("/tf")?,
+            tf_msg: FrameTransforms::default(),
             scene: recorder.add_topic("/scene")?,
             events: recorder.add_topic("/events")?,
             robot_description: recorder.add_ros2_string_topic(ROBOT_DESCRIPTION_TOPIC)?,
@@ -203,7 +206,8 @@ impl ReplayRecorder {
         input: &ReplayInput<'_>,
     ) -> Result<(), RecordError> {
         let t_ns = sim_time_ns(input.t_s)?;
-        recorder.write(&self.tf, t_ns, &frame_transforms(input, t_ns))?;
+        frame_transforms_into(input, t_ns, &mut self.tf_msg);
+        recorder.write(&self.tf, t_ns, &self.tf_msg)?;
         let first = self.samples == 0;
         if first {
             recorder.write_ros2_string(
@@ -429,9 +433,21 @@ fn color(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
 
 /// A frame per body, child of [`WORLD_FRAME`].
 pub fn frame_transforms(input: &ReplayInput<'_>, t_ns: u64) -> FrameTransforms {
+    let mut tf = FrameTransforms::default();
+    frame_transforms_into(input, t_ns, &mut tf);
+    tf
+}
+
+/// [`frame_transforms`] written over `tf`: its transforms' vector and
+/// frame names keep their allocations from one sample to the next (the
+/// same message, the same bytes).
+pub fn frame_transforms_into(input: &ReplayInput<'_>, t_ns: u64, tf: &mut FrameTransforms) {
     let vehicle = input.vehicle;
-    let transforms = (0..vehicle.bodies().len())
-        .map(|b| {
+    let n = vehicle.bodies().len();
+    tf.transforms.truncate(n);
+    tf.transforms.resize_with(n, FrameTransform::default);
+    for (b, out) in tf.transforms.iter_mut().enumerate() {
+        {
             let body = &vehicle.bodies()[b];
             let q = |sl: usize| vehicle.dof(b, sl).map_or(0.0, |d| input.x[d]);
             // A wheelset's pitch slot is its spin perturbation, not drawn.
@@ -448,10 +464,16 @@ pub fn frame_transforms(input: &ReplayInput<'_>, t_ns: u64) -> FrameTransforms {
                 q(slot::Y),
                 body.cg_height_m + q(slot::Z),
             );
-            FrameTransform {
+            let mut parent_frame_id = std::mem::take(&mut out.parent_frame_id);
+            parent_frame_id.clear();
+            parent_frame_id.push_str(WORLD_FRAME);
+            let mut child_frame_id = std::mem::take(&mut out.child_frame_id);
+            child_frame_id.clear();
+            child_frame_id.push_str(body.name);
+            *out = FrameTransform {
                 timestamp: Some(timestamp(t_ns)),
-                parent_frame_id: WORLD_FRAME.to_owned(),
-                child_frame_id: body.name.to_owned(),
+                parent_frame_id,
+                child_frame_id,
                 translation: Some(Vector3 {
                     x: position[0],
                     y: position[1],
@@ -462,10 +484,9 @@ pub fn frame_transforms(input: &ReplayInput<'_>, t_ns: u64) -> FrameTransforms {
                     pitch,
                     heading + q(slot::YAW),
                 )),
-            }
-        })
-        .collect();
-    FrameTransforms { transforms }
+            };
+        }
+    }
 }
 
 #[cfg(test)]

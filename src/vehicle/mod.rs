@@ -155,6 +155,10 @@ fn point_motion(u: [f64; 3], theta: [f64; 3], r: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// The most bodies whose states and forces
+/// [`Vehicle::add_suspension_forces`] gathers on the stack.
+const MAX_GATHERED_BODIES: usize = 16;
+
 /// Every slot free.
 const ALL_FREE: [bool; 6] = [true; 6];
 /// A wheelset's slots: all but the longitudinal translation.
@@ -590,6 +594,90 @@ impl Vehicle {
     /// Adds the generalized forces of the suspensions and bump stops at
     /// displacements `q` and velocities `qd` to `out`.
     pub fn add_suspension_forces(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        if self.bodies.len() > MAX_GATHERED_BODIES {
+            return self.add_suspension_forces_by_slots(q, qd, out);
+        }
+        // Each body's pose and velocity read once, and its six generalized
+        // forces summed in place and written back once, instead of each
+        // element reading its two bodies' slots through `Option`s four
+        // times and adding its forces through them twice. Every DOF
+        // receives the same additions in the same order, starting from its
+        // value in `out`: the same bits.
+        let n = self.bodies.len();
+        let mut pose = [([0.0; 3], [0.0; 3]); MAX_GATHERED_BODIES];
+        let mut rate = [([0.0; 3], [0.0; 3]); MAX_GATHERED_BODIES];
+        let mut force = [[0.0; 6]; MAX_GATHERED_BODIES];
+        for b in 0..n {
+            pose[b] = self.get(q, b);
+            rate[b] = self.get(qd, b);
+            for (s, f) in force[b].iter_mut().enumerate() {
+                if let Some(d) = self.dof[b][s] {
+                    *f = out[d];
+                }
+            }
+        }
+        for e in &self.elements {
+            let ((ua, ta), (ub, tb)) = (pose[e.body_a], pose[e.body_b]);
+            let ((va, wa), (vb, wb)) = (rate[e.body_a], rate[e.body_b]);
+            let da = point_motion(ua, ta, e.point_a_m);
+            let db = point_motion(ub, tb, e.point_b_m);
+            let ra = point_motion(va, wa, e.point_a_m);
+            let rb = point_motion(vb, wb, e.point_b_m);
+            let mut f_on_a = [0.0; 3];
+            for i in 0..3 {
+                f_on_a[i] = e.stiffness_n_per_m[i] * (db[i] - da[i])
+                    + e.damping_n_s_per_m[i] * (rb[i] - ra[i])
+                    - e.preload_n[i];
+            }
+            self.add_gathered_force(&mut force, e.body_a, e.point_a_m, f_on_a);
+            self.add_gathered_force(&mut force, e.body_b, e.point_b_m, f_on_a.map(|f| -f));
+        }
+        for b in &self.bump_stops {
+            let ((ua, ta), (ub, tb)) = (pose[b.body_a], pose[b.body_b]);
+            let rel = point_motion(ub, tb, b.point_b_m)[1] - point_motion(ua, ta, b.point_a_m)[1];
+            let over = rel.abs() - b.gap_m;
+            if over > 0.0 {
+                let f = b.stiffness_n_per_m * over * rel.signum();
+                self.add_gathered_force(&mut force, b.body_a, b.point_a_m, [0.0, f, 0.0]);
+                self.add_gathered_force(&mut force, b.body_b, b.point_b_m, [0.0, -f, 0.0]);
+            }
+        }
+        for (forces, dofs) in force.iter().zip(&self.dof) {
+            for (&f, &d) in forces.iter().zip(dofs) {
+                if let Some(d) = d {
+                    out[d] = f;
+                }
+            }
+        }
+    }
+
+    /// [`Self::add_force`] into the gathered forces of
+    /// [`Self::add_suspension_forces`] (body `body`'s six slots; a slot the
+    /// body does not hold, and a wheelset's pitch, get nothing, as there).
+    fn add_gathered_force(
+        &self,
+        force: &mut [[f64; 6]; MAX_GATHERED_BODIES],
+        body: usize,
+        r: [f64; 3],
+        f: [f64; 3],
+    ) {
+        let m: [f64; 3] = Vector3::from(r).cross(&Vector3::from(f)).into();
+        let gen = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        let wheelset = self.is_wheelset(body);
+        for (s, value) in gen.iter().enumerate() {
+            if wheelset && s == slot::PITCH {
+                continue;
+            }
+            if self.dof[body][s].is_some() {
+                force[body][s] += value;
+            }
+        }
+    }
+
+    /// [`Self::add_suspension_forces`] slot by slot through `Option`s, for
+    /// a vehicle of more than [`MAX_GATHERED_BODIES`] bodies (no shipped
+    /// topology has more than seven) and as the reference of its test.
+    fn add_suspension_forces_by_slots(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
         for e in &self.elements {
             let (ua, ta) = self.get(q, e.body_a);
             let (ub, tb) = self.get(q, e.body_b);

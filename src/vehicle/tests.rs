@@ -255,3 +255,25 @@ fn curve_needs_centripetal_force() {
         "{total_y} vs {want}"
     );
 }
+
+/// The gathered suspension forces (each body read and written once) are
+/// the slot-by-slot ones bit for bit, on every topology, at random states
+/// (bump stops engaged or not) added to forces already in `out`.
+#[test]
+fn gathered_suspension_forces_equal_the_slot_by_slot_ones() {
+    let mut rng = crate::random::SplitMix64::new(5);
+    for v in every_topology() {
+        for _ in 0..50 {
+            let n = v.dof_count();
+            let mut random = |scale: f64| -> Vec<f64> {
+                (0..n).map(|_| scale * (rng.next_f64() - 0.5)).collect()
+            };
+            let (q, qd, start) = (random(0.05), random(2.0), random(1e4));
+            let (mut gathered, mut by_slots) = (start.clone(), start);
+            v.add_suspension_forces(&q, &qd, &mut gathered);
+            v.add_suspension_forces_by_slots(&q, &qd, &mut by_slots);
+            let bits = |f: &[f64]| f.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&gathered), bits(&by_slots), "{}", v.topology());
+        }
+    }
+}

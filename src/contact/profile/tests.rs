@@ -59,6 +59,36 @@ fn walking_search_equals_the_bucket_search() {
     }
 }
 
+/// The walking shape (height, slope, curvature from one interval search
+/// and the interval's packed record) is [`Profile::height_m`],
+/// [`Profile::slope_rad`] and [`Profile::curvature_per_m`] bit for bit,
+/// at and between the points, swept either way, jumping, and outside.
+#[test]
+fn walking_shape_equals_the_separate_lookups() {
+    let mut rng = crate::random::SplitMix64::new(11);
+    for p in [s1002(), rail_60e1().inclined((1.0f64 / 40.0).atan())] {
+        let (lo, hi) = p.lateral_range_m();
+        let mut probes: Vec<f64> = (0..=2000)
+            .map(|i| lo - 2e-3 + (hi - lo + 4e-3) * i as f64 / 2000.0)
+            .collect();
+        let back: Vec<f64> = probes.iter().rev().copied().collect();
+        probes.extend(back);
+        probes.extend((0..2000).map(|_| lo + (hi - lo) * rng.next_f64()));
+        probes.extend(p.u_m.iter().flat_map(|&u| [u, u.next_down(), u.next_up()]));
+        probes.extend([lo, hi, f64::NAN]);
+        let mut cursor = usize::MAX;
+        for u in probes {
+            let walked = p
+                .shape_at_walking(u, &mut cursor)
+                .map(|v| v.map(f64::to_bits));
+            let separate = p
+                .height_m(u)
+                .map(|z| [z, p.slope_rad(u), p.curvature_per_m(u)].map(f64::to_bits));
+            assert_eq!(walked, separate, "{} at u = {u}", p.name);
+        }
+    }
+}
+
 fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> std::path::PathBuf {
     let p = dir.path().join(name);
     std::fs::write(&p, text).unwrap();

@@ -26,6 +26,8 @@ pub(super) struct ImplicitRails {
     blocks: Vec<(usize, usize)>,
     /// The blocks' new velocities, in `dofs`' order.
     velocities: Vec<f64>,
+    /// Scratch: one block's last-step velocities `v_n`, in its order.
+    v_old: Vec<f64>,
     /// By track DOF: this step's `f_n`, the last step's (`f_n−1`) [N].
     force_n: Vec<f64>,
     previous_force_n: Vec<f64>,
@@ -195,28 +197,40 @@ impl DiscreteTrackModel {
         // exact `+0.0` terms), at a block's m² work instead of n².
         coupled_blocks(&r.entries, &mut r.blocks);
         let mut solved = true;
+        // A block's entries are a run of `entries` that follows the last
+        // block's (`coupled_blocks`: a block only grows at its end or
+        // merges with the blocks before it), so each block takes the run
+        // from where the last one ended instead of testing every entry.
+        let mut next_entry = 0;
         for k in 0..r.blocks.len() {
             let (a, b) = r.blocks[k];
             let m = b - a;
             r.c.clear();
             r.c.resize(m * m, 0.0);
-            for &(c, e) in &r.entries {
-                if e[0].0 < a || e[0].0 >= b {
-                    continue;
-                }
+            let first_entry = next_entry;
+            while next_entry < r.entries.len() && (a..b).contains(&r.entries[next_entry].1[0].0) {
+                next_entry += 1;
+            }
+            for &(c, e) in &r.entries[first_entry..next_entry] {
                 for &(i, wi) in &e {
+                    let row = &mut r.c[(i - a) * m..(i - a + 1) * m];
                     for &(j, wj) in &e {
-                        r.c[(i - a) * m + (j - a)] += c * wi * wj;
+                        row[j - a] += c * wi * wj;
                     }
                 }
             }
             // f_n = −C v_n on I; the system (M + h/2 C) v = M v_Zhai − h
             // (1 + φ) f_n + h φ f_n−1 + h/2 f_n.
+            r.v_old.clear();
+            r.v_old
+                .extend(r.dofs[a..b].iter().map(|&d| step.v_old[o + d]));
             r.rhs.clear();
             for i in 0..m {
                 let d = r.dofs[a + i];
-                let f_n: f64 = -(0..m)
-                    .map(|j| r.c[i * m + j] * step.v_old[o + r.dofs[a + j]])
+                let f_n: f64 = -r.c[i * m..(i + 1) * m]
+                    .iter()
+                    .zip(&r.v_old)
+                    .map(|(c, v)| c * v)
                     .sum::<f64>();
                 r.rhs.push(
                     self.mass[d] * step.v[o + d] - h * (1.0 + phi) * f_n
@@ -236,6 +250,7 @@ impl DiscreteTrackModel {
                 solved = false;
             }
         }
+        assert_eq!(next_entry, r.entries.len(), "every entry in a block");
         // The DOFs that have left I: their f_n is nil.
         for &d in &r.previous_dofs {
             if r.local[d] == usize::MAX {
