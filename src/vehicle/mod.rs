@@ -579,18 +579,33 @@ impl Vehicle {
     }
 
     fn add_force(&self, out: &mut [f64], body: usize, r: [f64; 3], f: [f64; 3]) {
-        let m: [f64; 3] = Vector3::from(r).cross(&Vector3::from(f)).into();
-        let gen = [f[0], f[1], f[2], m[0], m[1], m[2]];
-        let wheelset = self.is_wheelset(body);
-        for (s, value) in gen.iter().enumerate() {
-            if wheelset && s == slot::PITCH {
-                continue;
-            }
+        self.for_each_generalized(body, r, f, |s, value| {
             if let Some(d) = self.dof[body][s] {
                 out[d] += value;
             }
+        });
+    }
+
+    /// The generalized force of force `f` at point `r` of body `body`,
+    /// slot by slot, to `add(slot, value)`: a wheelset's pitch gets none.
+    fn for_each_generalized(
+        &self,
+        body: usize,
+        r: [f64; 3],
+        f: [f64; 3],
+        mut add: impl FnMut(usize, f64),
+    ) {
+        let m: [f64; 3] = Vector3::from(r).cross(&Vector3::from(f)).into();
+        let gen = [f[0], f[1], f[2], m[0], m[1], m[2]];
+        let wheelset = self.is_wheelset(body);
+        for (s, &value) in gen.iter().enumerate() {
+            if wheelset && s == slot::PITCH {
+                continue;
+            }
+            add(s, value);
         }
     }
+
     /// Adds the generalized forces of the suspensions and bump stops at
     /// displacements `q` and velocities `qd` to `out`.
     pub fn add_suspension_forces(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
@@ -616,32 +631,10 @@ impl Vehicle {
                 }
             }
         }
-        for e in &self.elements {
-            let ((ua, ta), (ub, tb)) = (pose[e.body_a], pose[e.body_b]);
-            let ((va, wa), (vb, wb)) = (rate[e.body_a], rate[e.body_b]);
-            let da = point_motion(ua, ta, e.point_a_m);
-            let db = point_motion(ub, tb, e.point_b_m);
-            let ra = point_motion(va, wa, e.point_a_m);
-            let rb = point_motion(vb, wb, e.point_b_m);
-            let mut f_on_a = [0.0; 3];
-            for i in 0..3 {
-                f_on_a[i] = e.stiffness_n_per_m[i] * (db[i] - da[i])
-                    + e.damping_n_s_per_m[i] * (rb[i] - ra[i])
-                    - e.preload_n[i];
-            }
-            self.add_gathered_force(&mut force, e.body_a, e.point_a_m, f_on_a);
-            self.add_gathered_force(&mut force, e.body_b, e.point_b_m, f_on_a.map(|f| -f));
-        }
-        for b in &self.bump_stops {
-            let ((ua, ta), (ub, tb)) = (pose[b.body_a], pose[b.body_b]);
-            let rel = point_motion(ub, tb, b.point_b_m)[1] - point_motion(ua, ta, b.point_a_m)[1];
-            let over = rel.abs() - b.gap_m;
-            if over > 0.0 {
-                let f = b.stiffness_n_per_m * over * rel.signum();
-                self.add_gathered_force(&mut force, b.body_a, b.point_a_m, [0.0, f, 0.0]);
-                self.add_gathered_force(&mut force, b.body_b, b.point_b_m, [0.0, -f, 0.0]);
-            }
-        }
+        self.for_each_suspension_force(
+            |b| (pose[b], rate[b]),
+            |body, r, f| self.add_gathered_force(&mut force, body, r, f),
+        );
         for (forces, dofs) in force.iter().zip(&self.dof) {
             for (&f, &d) in forces.iter().zip(dofs) {
                 if let Some(d) = d {
@@ -661,28 +654,35 @@ impl Vehicle {
         r: [f64; 3],
         f: [f64; 3],
     ) {
-        let m: [f64; 3] = Vector3::from(r).cross(&Vector3::from(f)).into();
-        let gen = [f[0], f[1], f[2], m[0], m[1], m[2]];
-        let wheelset = self.is_wheelset(body);
-        for (s, value) in gen.iter().enumerate() {
-            if wheelset && s == slot::PITCH {
-                continue;
-            }
+        self.for_each_generalized(body, r, f, |s, value| {
             if self.dof[body][s].is_some() {
                 force[body][s] += value;
             }
-        }
+        });
     }
 
     /// [`Self::add_suspension_forces`] slot by slot through `Option`s, for
     /// a vehicle of more than [`MAX_GATHERED_BODIES`] bodies (no shipped
     /// topology has more than seven) and as the reference of its test.
     fn add_suspension_forces_by_slots(&self, q: &[f64], qd: &[f64], out: &mut [f64]) {
+        self.for_each_suspension_force(
+            |b| (self.get(q, b), self.get(qd, b)),
+            |body, r, f| self.add_force(out, body, r, f),
+        );
+    }
+
+    /// Each suspension element's and bump stop's force on its two bodies,
+    /// in turn, handed to `add(body, point, force)`; `motion(body)` gives a
+    /// body's (pose, velocity), each as (translation, rotation).
+    #[allow(clippy::type_complexity)]
+    fn for_each_suspension_force(
+        &self,
+        motion: impl Fn(usize) -> (([f64; 3], [f64; 3]), ([f64; 3], [f64; 3])),
+        mut add: impl FnMut(usize, [f64; 3], [f64; 3]),
+    ) {
         for e in &self.elements {
-            let (ua, ta) = self.get(q, e.body_a);
-            let (ub, tb) = self.get(q, e.body_b);
-            let (va, wa) = self.get(qd, e.body_a);
-            let (vb, wb) = self.get(qd, e.body_b);
+            let ((ua, ta), (va, wa)) = motion(e.body_a);
+            let ((ub, tb), (vb, wb)) = motion(e.body_b);
             let da = point_motion(ua, ta, e.point_a_m);
             let db = point_motion(ub, tb, e.point_b_m);
             let ra = point_motion(va, wa, e.point_a_m);
@@ -693,18 +693,18 @@ impl Vehicle {
                     + e.damping_n_s_per_m[i] * (rb[i] - ra[i])
                     - e.preload_n[i];
             }
-            self.add_force(out, e.body_a, e.point_a_m, f_on_a);
-            self.add_force(out, e.body_b, e.point_b_m, f_on_a.map(|f| -f));
+            add(e.body_a, e.point_a_m, f_on_a);
+            add(e.body_b, e.point_b_m, f_on_a.map(|f| -f));
         }
         for b in &self.bump_stops {
-            let (ua, ta) = self.get(q, b.body_a);
-            let (ub, tb) = self.get(q, b.body_b);
+            let ((ua, ta), _) = motion(b.body_a);
+            let ((ub, tb), _) = motion(b.body_b);
             let rel = point_motion(ub, tb, b.point_b_m)[1] - point_motion(ua, ta, b.point_a_m)[1];
             let over = rel.abs() - b.gap_m;
             if over > 0.0 {
                 let f = b.stiffness_n_per_m * over * rel.signum();
-                self.add_force(out, b.body_a, b.point_a_m, [0.0, f, 0.0]);
-                self.add_force(out, b.body_b, b.point_b_m, [0.0, -f, 0.0]);
+                add(b.body_a, b.point_a_m, [0.0, f, 0.0]);
+                add(b.body_b, b.point_b_m, [0.0, -f, 0.0]);
             }
         }
     }

@@ -55,17 +55,24 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
             let next = u + step;
             return f(next).map(|e| (next, e[0]));
         }
-        // Shorten a step that leaves the profiles.
-        let mut accepted = None;
-        while step.abs() > MINIMUM_TOLERANCE_M {
-            if let Some(e) = f(u + step) {
-                accepted = Some((u + step, e));
-                break;
-            }
-            step *= 0.5;
+        (u, d) = step_on_profiles(&mut f, u, step)?;
+    }
+    None
+}
+
+/// The place `u + step` and `f` there, the step halved while it leaves
+/// the profiles (`f` is `None`) and is longer than
+/// [`MINIMUM_TOLERANCE_M`]; `None` when no such step is left.
+fn step_on_profiles(
+    f: &mut impl FnMut(f64) -> Option<[f64; 3]>,
+    u: f64,
+    mut step: f64,
+) -> Option<(f64, [f64; 3])> {
+    while step.abs() > MINIMUM_TOLERANCE_M {
+        if let Some(e) = f(u + step) {
+            return Some((u + step, e));
         }
-        let (next, e) = accepted?;
-        (u, d) = (next, e);
+        step *= 0.5;
     }
     None
 }
@@ -158,17 +165,7 @@ pub fn fitted_gap_minimum(
             let next = u + step;
             return f(next).and_then(|e| (e[2] >= 0.0).then_some((next, e[0])));
         }
-        // Shorten a step that leaves the profiles.
-        let mut accepted = None;
-        while step.abs() > MINIMUM_TOLERANCE_M {
-            if let Some(e) = f(u + step) {
-                accepted = Some((u + step, e));
-                break;
-            }
-            step *= 0.5;
-        }
-        let (next, e) = accepted?;
-        (u, d) = (next, e);
+        (u, d) = step_on_profiles(&mut f, u, step)?;
     }
     None
 }
