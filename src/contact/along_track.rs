@@ -416,6 +416,11 @@ pub struct BlendedHead<'a> {
     pose: RolledPose,
     lateral_offset_m: f64,
     vertical_offset_m: f64,
+    /// Both stations have the head, with the same profile
+    /// ([`Profile::shares_points`]: a stock, wing or plain rail that only
+    /// moves between them): the second's values are the first's, taken
+    /// once and blended as before, `(1 − w) a + w a`, the same bits.
+    one_profile: bool,
     /// The walks' places: the wheel's profile, then the two stations'
     /// heads' ([`Profile::height_m_walking`]'s cursor).
     cursors: [Cell<usize>; 3],
@@ -467,6 +472,10 @@ impl<'a> BlendedHead<'a> {
             [Some(p), None] | [None, Some(p)] => (p.lateral_offset_m, p.vertical_offset_m),
             [None, None] => return None,
         };
+        let one_profile = match pieces {
+            [Some(a), Some(b)] => a.profile.shares_points(&b.profile),
+            _ => false,
+        };
         Some(Self {
             geometry: geom[0],
             pieces,
@@ -475,6 +484,7 @@ impl<'a> BlendedHead<'a> {
             pose: *pose,
             lateral_offset_m,
             vertical_offset_m,
+            one_profile,
             cursors: std::array::from_fn(|_| Cell::new(usize::MAX)),
         })
     }
@@ -486,6 +496,9 @@ impl<'a> BlendedHead<'a> {
             self.pieces[k].and_then(|p| height_walking(&p.profile, ur, &self.cursors[1 + k]))
         };
         let w = self.w;
+        if self.one_profile {
+            return z(0).map(|a| ((1.0 - w) * a + w * a, [1.0 - w, w]));
+        }
         match (z(0), z(1)) {
             (Some(a), Some(b)) => Some(((1.0 - w) * a + w * b, [1.0 - w, w])),
             (Some(a), None) => Some((a - w * ABSENT_HEAD_DROP_M, [1.0, 0.0])),
@@ -551,7 +564,13 @@ impl<'a> BlendedHead<'a> {
         let w = self.w;
         // As `height`: the stations' heights blended, or one station's
         // lowered by the other's weight of the drop (its derivatives its own).
-        let [zr, dzr, ddzr] = match (shape(0), shape(1)) {
+        let both = if self.one_profile {
+            let a = shape(0)?;
+            (Some(a), Some(a))
+        } else {
+            (shape(0), shape(1))
+        };
+        let [zr, dzr, ddzr] = match both {
             (Some(a), Some(b)) => std::array::from_fn(|i| (1.0 - w) * a[i] + w * b[i]),
             (Some(a), None) => [a[0] - w * ABSENT_HEAD_DROP_M, a[1], a[2]],
             (None, Some(b)) => [b[0] - (1.0 - w) * ABSENT_HEAD_DROP_M, b[1], b[2]],
@@ -597,9 +616,15 @@ impl<'a> BlendedHead<'a> {
     pub fn point(&self, u: f64) -> Option<ContactPoint> {
         let (y, ur, gap, _, weights) = self.at(u)?;
         let (mut slope, mut curvature) = (0.0, 0.0);
+        let mut first = None;
         for (k, weight) in weights.into_iter().enumerate() {
             if let (Some(p), true) = (self.pieces[k], weight > 0.0) {
-                let [s, c] = self.rail_shape(k, p, ur);
+                // One profile: the second station's shape is the first's.
+                let [s, c] = match first {
+                    Some(shape) if self.one_profile => shape,
+                    _ => self.rail_shape(k, p, ur),
+                };
+                first = Some([s, c]);
                 slope += weight * s;
                 curvature += weight * c;
             }
@@ -674,6 +699,28 @@ pub struct BlendedPoint {
     pub kind: RailPieceKind,
     /// The head's piece index at the first and the second station.
     pub pieces: [Option<usize>; 2],
+    /// The fitted gap's slope sampled between this point and the next one
+    /// on its head, where the search between them took it; the saddle
+    /// search between the two takes the same samples from here
+    /// ([`HeadSamples`]).
+    pub samples: Option<HeadSamples>,
+}
+
+/// The fitted gap's slope `g'` ([`BlendedHead::gap_derivatives`]) at the
+/// [`BETWEEN_SAMPLES`]` − 1` evenly spaced points strictly between a point
+/// of a blended head at `u_a` and the next point on that head at `to_m`,
+/// `u_a + (to_m − u_a) k / BETWEEN_SAMPLES`: the search for a minimum no
+/// seed reached ([`RailsAlongTrack::blend_points`]) and the saddle search
+/// between the two points
+/// ([`crate::contact::geometry::gap_ridge_sampled`]) sample the same
+/// places, so the one sweep serves both (the same values, bit for bit, as
+/// evaluating them again: the evaluation depends on `u` alone).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadSamples {
+    /// The next point's place on the wheel [m], the samples' far end.
+    pub to_m: f64,
+    /// `g'` at the samples; `None` where a sample was off the head.
+    pub slopes: Option<[f64; BETWEEN_SAMPLES - 1]>,
 }
 
 /// Two seeds of the same head reached one minimum when their places on the
@@ -695,8 +742,10 @@ const SAME_MINIMUM_M: f64 = 1.0e-6;
 
 /// Intervals of the fitted gap's slope sampled between two points of one
 /// head when looking for a minimum between them that no seed reached
-/// ([`RailsAlongTrack::blend_points`]).
-const BETWEEN_SAMPLES: usize = 8;
+/// ([`RailsAlongTrack::blend_points`]), and when finding the saddle
+/// between them (`wheel_rail`'s `region_ridge`, from the same samples:
+/// [`HeadSamples`]).
+pub const BETWEEN_SAMPLES: usize = 8;
 
 /// Most points on one blended surface.
 pub const MAX_BLENDED_POINTS: usize = 8;
@@ -744,6 +793,19 @@ impl RailsAlongTrack {
                 let Some(&id) = ids[slot].get(seed.rail_piece) else {
                     continue;
                 };
+                // A seed of the second station equal to one of the first's
+                // (the same head, the same place, bit for bit: a side the
+                // two stations share has the same table nodes, so the same
+                // seeds) takes the same search to the same minimum, one
+                // point already.
+                if slot == 1
+                    && seeds[0].iter().any(|s| {
+                        s.wheel_y_m.to_bits() == seed.wheel_y_m.to_bits()
+                            && ids[0].get(s.rail_piece) == Some(&id)
+                    })
+                {
+                    continue;
+                }
                 // One station (`a == b`): its surface alone.
                 let pieces = [piece_of(0, id), piece_of(1, id).filter(|_| a != b)];
                 let Some(head) = BlendedHead::new(geom, side, &rolled, pieces, w) else {
@@ -773,6 +835,7 @@ impl RailsAlongTrack {
                         point: ContactPoint::default(),
                         kind,
                         pieces,
+                        samples: None,
                     };
                     out[n].point.wheel_y_m = u;
                     heads[n] = Some(head);
@@ -803,12 +866,17 @@ impl RailsAlongTrack {
             };
             let uj = out[j].point.wheel_y_m;
             let mut falling = None;
+            let mut slopes = Some([0.0; BETWEEN_SAMPLES - 1]);
             for k in 1..BETWEEN_SAMPLES {
                 let u = ui + (uj - ui) * k as f64 / BETWEEN_SAMPLES as f64;
                 let Some(d) = head.gap_derivatives(u) else {
                     falling = None;
+                    slopes = None;
                     continue;
                 };
+                if let Some(s) = slopes.as_mut() {
+                    s[k - 1] = d[1];
+                }
                 if d[1] < 0.0 {
                     falling = Some(u);
                     continue;
@@ -829,12 +897,14 @@ impl RailsAlongTrack {
                             wheel_y_m: u,
                             ..ContactPoint::default()
                         },
+                        samples: None,
                         ..out[i]
                     };
                     heads[n] = Some(head.clone());
                     n += 1;
                 }
             }
+            out[i].samples = Some(HeadSamples { to_m: uj, slopes });
         }
         // Each point's geometry at its place on the blended head.
         let mut kept = 0;

@@ -366,6 +366,20 @@ impl Profile {
         self.u_m.is_empty()
     }
 
+    /// Whether `other` is a clone of this profile (its arrays shared, not
+    /// copied): then every evaluation of the two gives the same values, bit
+    /// for bit. A turnout's stock and wing rails are clones of one rail.
+    pub fn shares_points(&self, other: &Profile) -> bool {
+        use std::sync::Arc;
+        Arc::ptr_eq(&self.u_m, &other.u_m)
+            && Arc::ptr_eq(&self.z_m, &other.z_m)
+            && Arc::ptr_eq(&self.slope_rad, &other.slope_rad)
+            && Arc::ptr_eq(&self.cubics, &other.cubics)
+            && Arc::ptr_eq(&self.curvature_per_m, &other.curvature_per_m)
+            && Arc::ptr_eq(&self.derivatives, &other.derivatives)
+            && Arc::ptr_eq(&self.shape, &other.shape)
+    }
+
     /// Lateral extent `(u_min, u_max)` (m).
     pub fn lateral_range_m(&self) -> (f64, f64) {
         (self.u_m[0], self.u_m[self.u_m.len() - 1])

@@ -41,13 +41,14 @@
 //! station pair in use, so plain track costs what it did before.
 
 use crate::contact::along_track::{
-    Blend, BlendedHead, BlendedPoint, RailsAlongTrack, StationContact, MAX_BLENDED_POINTS,
+    Blend, BlendedHead, BlendedPoint, HeadSamples, RailsAlongTrack, StationContact,
+    BETWEEN_SAMPLES, MAX_BLENDED_POINTS,
 };
 use crate::contact::fastsim::Creepages;
 use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::geometry::{
-    gap_ridge, ContactGeometry, ContactPoint, RailDisplacement, RailPieceKind, RolledPose, Side,
-    WheelsetPose, MAX_POINTS, SEED_CAPACITY,
+    gap_ridge_sampled, ContactGeometry, ContactPoint, RailDisplacement, RailPieceKind, RolledPose,
+    Side, WheelsetPose, MAX_POINTS, SEED_CAPACITY,
 };
 use crate::contact::hertz::{CombinedMaterial, HertzGeometry, NormalModel};
 use crate::contact::tangential::{creep_forces_of_patch, TangentialModel};
@@ -244,11 +245,16 @@ struct Candidate {
     /// The share of its force (1; kept for the recording's
     /// `section_weight`).
     weight: f64,
+    /// On a turnout, the fitted gap's slope sampled between it and the
+    /// next point on its head ([`BlendedPoint::samples`]).
+    samples: Option<HeadSamples>,
 }
 
 /// Intervals of the fitted gap's slope sampled between two candidates when
-/// finding the saddle between them ([`region_ridge`]).
-const REGION_SAMPLES: usize = 8;
+/// finding the saddle between them ([`region_ridge`]): those of the
+/// turnout's search for the minima between two points, whose samples it
+/// takes ([`HeadSamples`]).
+const REGION_SAMPLES: usize = BETWEEN_SAMPLES;
 
 /// The saddle of the gap over the head `pieces` (blended with weight `w`
 /// between the stations of `geometries`) between the wheel positions `u_a`
@@ -258,7 +264,10 @@ const REGION_SAMPLES: usize = 8;
 /// ([`gap_ridge`] of [`BlendedHead::gap_derivatives`]); on plain track the
 /// highest of `REGION_SAMPLES − 1` samples of the interpolant's gap between
 /// them (as before; its points, `ContactGeometry::contacts_from_seeds`,
-/// are left as they were). `+∞` where the head is not there.
+/// are left as they were). `+∞` where the head is not there. `samples`:
+/// the fitted gap's slope already sampled from `u_a` (the turnout's search
+/// between two points, [`HeadSamples`]), taken when they end at `u_b` (the
+/// same places, so the same values).
 #[allow(clippy::too_many_arguments)]
 fn region_ridge(
     geometries: [&ContactGeometry; 2],
@@ -269,12 +278,27 @@ fn region_ridge(
     u_a: f64,
     u_b: f64,
     fitted: bool,
+    samples: Option<HeadSamples>,
 ) -> f64 {
     let Some(head) = BlendedHead::new(geometries, side, relative, pieces, w) else {
         return f64::INFINITY;
     };
     if fitted {
-        return gap_ridge(|u| head.gap_derivatives(u), u_a, u_b, REGION_SAMPLES);
+        let slopes = match samples.filter(|s| s.to_m.to_bits() == u_b.to_bits()) {
+            // A sample was off the head: `gap_ridge`'s `+∞`.
+            Some(HeadSamples { slopes: None, .. }) => return f64::INFINITY,
+            Some(HeadSamples {
+                slopes: Some(s), ..
+            }) => Some(s),
+            None => None,
+        };
+        return gap_ridge_sampled(
+            |u| head.gap_derivatives(u),
+            u_a,
+            u_b,
+            REGION_SAMPLES,
+            slopes.as_ref().map(|s| &s[..]),
+        );
     }
     (1..REGION_SAMPLES).fold(f64::NEG_INFINITY, |m, k| {
         let u = u_a + (u_b - u_a) * k as f64 / REGION_SAMPLES as f64;
@@ -576,6 +600,7 @@ impl WheelRailModel {
                 kind: q.kind,
                 pieces: q.pieces,
                 weight: 1.0,
+                samples: q.samples,
             };
         }
         // A bank per station and per pair, apart from either station's own.
@@ -644,6 +669,7 @@ impl WheelRailModel {
                     .map_or(RailPieceKind::Plain, |piece| piece.kind),
                 pieces,
                 weight: 1.0,
+                samples: None,
             };
             count += 1;
         }
@@ -700,7 +726,9 @@ impl WheelRailModel {
         let geometries = [&sections[0].geometry, &sections[1].geometry];
         let fitted = self.rails.station_count() > 1;
         let ridge_at = |c: &Candidate, u_a: f64, u_b: f64| -> f64 {
-            region_ridge(geometries, side, &relative, c.pieces, w, u_a, u_b, fitted)
+            region_ridge(
+                geometries, side, &relative, c.pieces, w, u_a, u_b, fitted, c.samples,
+            )
         };
         if self.normal == NormalModel::KikPiotrowski {
             self.region_forces(

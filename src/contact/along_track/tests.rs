@@ -1,5 +1,5 @@
 use super::*;
-use crate::contact::geometry::STANDARD_GAUGE_M;
+use crate::contact::geometry::{gap_ridge, gap_ridge_sampled, STANDARD_GAUGE_M};
 use crate::contact::profile::{rail_60e1, s1002};
 
 /// A left side with one plain 60E1 head moved outwards by `shift_m`
@@ -256,4 +256,157 @@ fn the_tread_force_is_continuous_across_the_interpolants_twin_minima() {
     // for: some 200 N.
     let (n2, _) = tread_normal_force_n(&rails, y0 + 1e-6);
     assert!((n2 - n0).abs() < 500.0, "{n0} -> {n2} N over 1 µm");
+}
+
+#[test]
+fn a_head_whose_stations_share_one_profile_takes_it_once_with_the_same_bits() {
+    // A stock rail that only moves between two stations: the stations'
+    // heads clones of one profile (its arrays shared) are evaluated once
+    // (`BlendedHead::one_profile`); the values are those of two separate
+    // copies of it, bit for bit.
+    let shared = side(0.0, 0.0);
+    let mut moved = shared.clone();
+    moved.pieces[0].lateral_offset_m += 0.010;
+    moved.pieces[0].vertical_offset_m += 0.002;
+    assert!(shared.pieces[0]
+        .profile
+        .shares_points(&moved.pieces[0].profile));
+    let (a, b) = (geometry(shared), geometry(moved));
+    // The same head from a profile built anew for the second station.
+    let (c, d) = (geometry(side(0.0, 0.0)), geometry(side(0.010, 0.002)));
+    assert!(!c.rail_side(Side::Left).pieces[0]
+        .profile
+        .shares_points(&d.rail_side(Side::Left).pieces[0].profile));
+    let pose = WheelsetPose {
+        lateral_m: 0.002,
+        vertical_m: -1e-4,
+        roll_rad: 1e-3,
+    };
+    let rolled = RolledPose::of(&pose);
+    let pieces = [Some(0), Some(0)];
+    let once = BlendedHead::new([&a, &b], Side::Left, &rolled, pieces, 0.3).unwrap();
+    let twice = BlendedHead::new([&c, &d], Side::Left, &rolled, pieces, 0.3).unwrap();
+    assert!(once.one_profile && !twice.one_profile);
+    let mut defined = 0;
+    for k in 0..=700 {
+        let u = -0.035 + 1e-4 * k as f64;
+        let bits = |x: Option<[f64; 3]>| x.map(|d| d.map(f64::to_bits));
+        assert_eq!(
+            bits(once.gap_derivatives(u)),
+            bits(twice.gap_derivatives(u)),
+            "u {u}"
+        );
+        assert_eq!(
+            once.gap_m(u).map(f64::to_bits),
+            twice.gap_m(u).map(f64::to_bits),
+            "u {u}"
+        );
+        defined += usize::from(once.gap_m(u).is_some());
+    }
+    assert!(defined > 500, "{defined} wheel points on the head");
+}
+
+#[test]
+fn the_saddle_from_the_between_searchs_samples_is_the_saddle_searched_afresh() {
+    // `gap_ridge_sampled` with `g'` already taken at its samples (the
+    // turnout's search between two points, `HeadSamples`) gives the bits
+    // of `gap_ridge` sampling them itself, between places on the flange
+    // and the tread of one blended head.
+    let (a, b) = (geometry(side(0.0, 0.0)), geometry(side(0.010, 0.002)));
+    let pose = WheelsetPose {
+        lateral_m: 0.004,
+        vertical_m: -1e-4,
+        roll_rad: 1e-3,
+    };
+    let rolled = RolledPose::of(&pose);
+    let head = BlendedHead::new([&a, &b], Side::Left, &rolled, [Some(0), Some(0)], 0.4).unwrap();
+    let f = |u: f64| head.gap_derivatives(u);
+    let mut pairs = 0;
+    for (ua, ub) in [
+        (-0.03, -0.005),
+        (-0.02, 0.0),
+        (-0.012, -0.011),
+        (-0.025, 0.01),
+    ] {
+        let samples: Vec<f64> = (1..BETWEEN_SAMPLES)
+            .map(|k| {
+                let u = ua + (ub - ua) * k as f64 / BETWEEN_SAMPLES as f64;
+                f(u).unwrap()[1]
+            })
+            .collect();
+        let fresh = gap_ridge(f, ua, ub, BETWEEN_SAMPLES);
+        let shared = gap_ridge_sampled(f, ua, ub, BETWEEN_SAMPLES, Some(&samples));
+        assert_eq!(fresh.to_bits(), shared.to_bits(), "{ua}..{ub}");
+        pairs += usize::from(fresh.is_finite());
+    }
+    assert!(pairs >= 3, "{pairs} saddles found");
+}
+
+#[test]
+fn blend_points_keeps_the_slopes_it_sampled_between_two_points() {
+    // Each point's `samples` are `g'` at the evenly spaced places between
+    // it and the next point on its head, the same bits as evaluating them
+    // again, so that the saddle search can take them.
+    let g = geometry(side(0.0, 0.0));
+    let grid = TableGrid {
+        lateral_min_m: -1e-3,
+        lateral_max_m: 1e-3,
+        lateral_step_m: 1e-3,
+        roll_max_rad: 1e-3,
+        roll_step_rad: 1e-3,
+    };
+    let rails = RailsAlongTrack::plain_from(g, grid, &search_side).unwrap();
+    // Seeds across the tread and the flange of the one head, at laterals
+    // from the tread to the flange contact.
+    let seeds: Vec<ContactPoint> = (0..8)
+        .map(|k| ContactPoint {
+            wheel_y_m: -0.030 + 0.004 * k as f64,
+            ..ContactPoint::default()
+        })
+        .collect();
+    let geom = rails.contact(0).geometry.clone();
+    let mut checked = 0;
+    for i in 0..=12 {
+        let pose = WheelsetPose {
+            lateral_m: 0.0005 * i as f64,
+            vertical_m: 0.0,
+            roll_rad: 0.0,
+        };
+        let mut out = [BlendedPoint::default(); MAX_BLENDED_POINTS];
+        let n = rails.blend_points(
+            0,
+            0,
+            0.0,
+            Side::Left,
+            &pose,
+            0.0,
+            [&seeds[..], &[]],
+            &mut out,
+        );
+        let head = BlendedHead::new(
+            [&geom, &geom],
+            Side::Left,
+            &RolledPose::of(&pose),
+            [Some(0), None],
+            0.0,
+        )
+        .unwrap();
+        for q in &out[..n] {
+            let Some(s) = q.samples else {
+                continue;
+            };
+            let ua = q.point.wheel_y_m;
+            assert!(out[..n].iter().any(|r| r.point.wheel_y_m == s.to_m));
+            let slopes = s.slopes.expect("the samples on the head");
+            for (k, &slope) in (1..BETWEEN_SAMPLES).zip(&slopes) {
+                let u = ua + (s.to_m - ua) * k as f64 / BETWEEN_SAMPLES as f64;
+                assert_eq!(
+                    slope.to_bits(),
+                    head.gap_derivatives(u).unwrap()[1].to_bits()
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 1, "a point with its samples to the next");
 }

@@ -183,10 +183,26 @@ pub fn fitted_gap_minimum(
 /// saddle goes to the minimum's gap, continuously. `+∞` where `f` is
 /// undefined between the two.
 pub fn gap_ridge(
+    f: impl FnMut(f64) -> Option<[f64; 3]>,
+    u_a: f64,
+    u_b: f64,
+    samples: usize,
+) -> f64 {
+    gap_ridge_sampled(f, u_a, u_b, samples, None)
+}
+
+/// [`gap_ridge`] with `g'` at its `samples − 1` places between `u_a` and
+/// `u_b` (`u_a + (u_b − u_a) k / samples`, `k = 1 … samples − 1`) already
+/// taken, `slopes[k − 1]` (`None`: taken here): the turnout's search for
+/// the minima between two points samples the same places first
+/// (`along_track::HeadSamples`). The same result, bit for bit, as
+/// [`gap_ridge`] evaluating `f` there, when the slopes are `f`'s.
+pub fn gap_ridge_sampled(
     mut f: impl FnMut(f64) -> Option<[f64; 3]>,
     u_a: f64,
     u_b: f64,
     samples: usize,
+    slopes: Option<&[f64]>,
 ) -> f64 {
     const MAX_ITERATIONS: usize = 60;
     let at = |k: usize| u_a + (u_b - u_a) * k as f64 / samples as f64;
@@ -198,9 +214,12 @@ pub fn gap_ridge(
             (u_b, -1.0)
         } else {
             let u = at(k);
-            match f(u) {
-                Some(d) => (u, d[1]),
-                None => return f64::INFINITY,
+            match slopes {
+                Some(s) => (u, s[k - 1]),
+                None => match f(u) {
+                    Some(d) => (u, d[1]),
+                    None => return f64::INFINITY,
+                },
             }
         };
         if slope > 0.0 {

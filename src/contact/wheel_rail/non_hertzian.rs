@@ -64,7 +64,9 @@ impl WheelRailModel {
     ) -> Result<(), ContactError> {
         let fitted = self.rails.station_count() > 1;
         let ridge_at = |c: &Candidate, u_a: f64, u_b: f64| -> f64 {
-            region_ridge(geometries, side, relative, c.pieces, w, u_a, u_b, fitted)
+            region_ridge(
+                geometries, side, relative, c.pieces, w, u_a, u_b, fitted, c.samples,
+            )
         };
         let mut saddles = [f64::NEG_INFINITY; MAX_FORCE_POINTS];
         let mut start = 0;
