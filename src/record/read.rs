@@ -526,6 +526,12 @@ pub(crate) fn walk(
                 ));
                 break;
             }
+            // A chunk complete and the file ending in its message indexes:
+            // the writer's other state while a run goes on (below).
+            Err(mcap::McapError::UnexpectedEof) if after_chunk(previous_opcode) => {
+                end.damage = Some(between_chunks(end.chunks));
+                break;
+            }
             Err(e) => {
                 end.damage = Some(e.to_string());
                 break;
@@ -578,9 +584,32 @@ pub(crate) fn walk(
         on_record(&end.defined, record);
     }
     if !ended && end.damage.is_none() {
-        end.damage = Some("the file ends before its data end record (truncated)".to_owned());
+        end.damage = Some(if after_chunk(previous_opcode) {
+            between_chunks(end.chunks)
+        } else {
+            "the file ends before its data end record (truncated)".to_owned()
+        });
     }
     Ok(end)
+}
+
+/// Whether a record of `opcode` is a chunk or one of the message indexes
+/// that follow it.
+fn after_chunk(opcode: u8) -> bool {
+    opcode == mcap::records::op::CHUNK || opcode == mcap::records::op::MESSAGE_INDEX
+}
+
+/// The damage of a file that ends after its chunk `chunks` is complete, in
+/// or after that chunk's message indexes. A running writer is in one of two
+/// states: a chunk begun (its length `u64::MAX`, "still being written"), or
+/// between one chunk's completed record and the next one's start, writing
+/// the message indexes; a run killed in the second (more likely on a busy
+/// machine, where the writer waits for the processor there) leaves this.
+fn between_chunks(chunks: u64) -> String {
+    format!(
+        "chunk {chunks} was complete; its message indexes or chunk {} were still being written when the file ended",
+        chunks + 1
+    )
 }
 
 /// The records of the chunk whose record body is `body`: decompressed, its

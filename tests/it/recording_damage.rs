@@ -140,6 +140,45 @@ fn truncated_at_many_offsets_reads_what_lies_before_the_damage() {
     assert_eq!(previous, total);
 }
 
+/// A run killed after a chunk is complete, while it writes that chunk's
+/// message indexes or before it begins the next chunk, leaves a file that
+/// ends in or after those indexes: read as a chunk still being written,
+/// like a file killed inside a chunk, with every message of the whole
+/// chunks (on a busy machine the kill test met this state three times in
+/// 25 runs).
+#[test]
+fn a_file_ending_between_chunks_reads_as_one_being_written() {
+    let bytes = recording();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    // The third chunk (the first may hold only schemas and channels).
+    let (third, fourth) = (&summary.chunk_indexes[2], &summary.chunk_indexes[3]);
+    let chunk_end = (third.chunk_start_offset + third.chunk_length) as usize;
+    let indexes_end = chunk_end + third.message_index_length as usize;
+    // The fourth chunk begins where the third's indexes end.
+    assert_eq!(indexes_end as u64, fourth.chunk_start_offset);
+    for cut in [chunk_end, chunk_end + 5, indexes_end - 1, indexes_end] {
+        let info = read::inspect(Cursor::new(&bytes[..cut])).unwrap();
+        let damage = info.damage.as_ref().expect("damaged");
+        assert!(
+            damage.reason.contains("chunk 3 was complete")
+                && damage.reason.contains("still being written"),
+            "cut at {cut}: {}",
+            damage.reason
+        );
+        assert_eq!(info.chunk_count, 3, "cut at {cut}");
+        assert!(info.message_count > 0, "cut at {cut}");
+    }
+    // Inside the third chunk's record (a copy cut short: its length is
+    // written): two chunks complete, the third the one being written.
+    let inside = read::inspect(Cursor::new(&bytes[..chunk_end - 30])).unwrap();
+    assert_eq!(inside.chunk_count, 2);
+    assert!(inside
+        .damage
+        .unwrap()
+        .reason
+        .contains("chunk 2 was complete; its message indexes or chunk 3"));
+}
+
 #[test]
 fn flipped_bytes_are_detected_or_harmless() {
     let bytes = recording();
