@@ -214,6 +214,19 @@ fn tread_normal_force_n(rails: &RailsAlongTrack, lateral_m: f64) -> (f64, Contac
     )
 }
 
+/// The plain rail side's surface with a table of 3 × 3 nodes (±1 mm, ±1
+/// mrad): enough seeds for the searches these tests drive.
+fn plain_rails_on_a_small_grid() -> RailsAlongTrack {
+    let grid = TableGrid {
+        lateral_min_m: -1e-3,
+        lateral_max_m: 1e-3,
+        lateral_step_m: 1e-3,
+        roll_max_rad: 1e-3,
+        roll_step_rad: 1e-3,
+    };
+    RailsAlongTrack::plain_from(geometry(side(0.0, 0.0)), grid, &search_side).unwrap()
+}
+
 /// Issue 19: the FASTSIM variant of the voided crossing found no static
 /// equilibrium because a tread point's normal force jumped by 51 N in the
 /// pose. S1002 on the turnout's uninclined 60E1: the cubic interpolant's gap
@@ -231,15 +244,7 @@ fn tread_normal_force_n(rails: &RailsAlongTrack, lateral_m: f64) -> (f64, Contac
 /// well under 0.01 N.
 #[test]
 fn the_tread_force_is_continuous_across_the_interpolants_twin_minima() {
-    let g = geometry(side(0.0, 0.0));
-    let grid = TableGrid {
-        lateral_min_m: -1e-3,
-        lateral_max_m: 1e-3,
-        lateral_step_m: 1e-3,
-        roll_max_rad: 1e-3,
-        roll_step_rad: 1e-3,
-    };
-    let rails = RailsAlongTrack::plain_from(g, grid, &search_side).unwrap();
+    let rails = plain_rails_on_a_small_grid();
     let (y0, dy) = (3.9416917035e-3, 1e-12);
     let (n0, p0) = tread_normal_force_n(&rails, y0);
     let (n1, p1) = tread_normal_force_n(&rails, y0 + dy);
@@ -347,15 +352,7 @@ fn blend_points_keeps_the_slopes_it_sampled_between_two_points() {
     // Each point's `samples` are `g'` at the evenly spaced places between
     // it and the next point on its head, the same bits as evaluating them
     // again, so that the saddle search can take them.
-    let g = geometry(side(0.0, 0.0));
-    let grid = TableGrid {
-        lateral_min_m: -1e-3,
-        lateral_max_m: 1e-3,
-        lateral_step_m: 1e-3,
-        roll_max_rad: 1e-3,
-        roll_step_rad: 1e-3,
-    };
-    let rails = RailsAlongTrack::plain_from(g, grid, &search_side).unwrap();
+    let rails = plain_rails_on_a_small_grid();
     // Seeds across the tread and the flange of the one head, at laterals
     // from the tread to the flange contact.
     let seeds: Vec<ContactPoint> = (0..8)
