@@ -29,8 +29,9 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
-    fitted_gap_minimum, ContactGeometry, ContactPoint, ContactTable, RailPiece, RailPieceKind,
-    RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions, WheelsetPose,
+    fitted_gap_minimum, sample_place, ContactGeometry, ContactPoint, ContactTable, RailPiece,
+    RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions,
+    WheelsetPose,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -868,7 +869,7 @@ impl RailsAlongTrack {
             let mut falling = None;
             let mut slopes = Some([0.0; BETWEEN_SAMPLES - 1]);
             for k in 1..BETWEEN_SAMPLES {
-                let u = ui + (uj - ui) * k as f64 / BETWEEN_SAMPLES as f64;
+                let u = sample_place(ui, uj, k, BETWEEN_SAMPLES);
                 let Some(d) = head.gap_derivatives(u) else {
                     falling = None;
                     slopes = None;

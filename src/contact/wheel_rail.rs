@@ -47,8 +47,8 @@ use crate::contact::along_track::{
 use crate::contact::fastsim::Creepages;
 use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::geometry::{
-    gap_ridge_sampled, ContactGeometry, ContactPoint, RailDisplacement, RailPieceKind, RolledPose,
-    Side, WheelsetPose, MAX_POINTS, SEED_CAPACITY,
+    gap_ridge_sampled, sample_place, ContactGeometry, ContactPoint, RailDisplacement,
+    RailPieceKind, RolledPose, Side, WheelsetPose, MAX_POINTS, SEED_CAPACITY,
 };
 use crate::contact::hertz::{CombinedMaterial, HertzGeometry, NormalModel};
 use crate::contact::tangential::{creep_forces_of_patch, TangentialModel};
@@ -301,7 +301,7 @@ fn region_ridge(
         );
     }
     (1..REGION_SAMPLES).fold(f64::NEG_INFINITY, |m, k| {
-        let u = u_a + (u_b - u_a) * k as f64 / REGION_SAMPLES as f64;
+        let u = sample_place(u_a, u_b, k, REGION_SAMPLES);
         m.max(head.gap_m(u).unwrap_or(f64::INFINITY))
     })
 }

@@ -191,6 +191,16 @@ pub fn gap_ridge(
     gap_ridge_sampled(f, u_a, u_b, samples, None)
 }
 
+/// The `k`-th of `samples` equal intervals' ends from `u_a` to `u_b`,
+/// `u_a + (u_b − u_a) k / samples`: the places the searches between two
+/// points sample ([`gap_ridge_sampled`] and the turnout's search for the
+/// minima between its points, whose slopes the saddle search takes: one
+/// expression, so the same places to the bit).
+#[inline]
+pub fn sample_place(u_a: f64, u_b: f64, k: usize, samples: usize) -> f64 {
+    u_a + (u_b - u_a) * k as f64 / samples as f64
+}
+
 /// [`gap_ridge`] with `g'` at its `samples − 1` places between `u_a` and
 /// `u_b` (`u_a + (u_b − u_a) k / samples`, `k = 1 … samples − 1`) already
 /// taken, `slopes[k − 1]` (`None`: taken here): the turnout's search for
@@ -205,7 +215,7 @@ pub fn gap_ridge_sampled(
     slopes: Option<&[f64]>,
 ) -> f64 {
     const MAX_ITERATIONS: usize = 60;
-    let at = |k: usize| u_a + (u_b - u_a) * k as f64 / samples as f64;
+    let at = |k: usize| sample_place(u_a, u_b, k, samples);
     let mut ridge = f64::NEG_INFINITY;
     // The bracket's left end, where g' > 0 (just after the minimum `u_a`).
     let mut rising = Some(u_a);
