@@ -31,7 +31,7 @@ use std::sync::Arc;
 use crate::contact::geometry::{
     fitted_gap_minimum, sample_place, ContactGeometry, ContactPoint, ContactTable, RailPiece,
     RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions,
-    WheelsetPose,
+    WheelsetPose, SEARCH_STEP_M,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -766,6 +766,10 @@ impl RailsAlongTrack {
     /// lacks rises into reach, a point changing its place on the wheel
     /// between the stations moves with the blend. Sorted by wheel position;
     /// returns the count.
+    ///
+    /// A seed whose way downhill leads into the basin of a minimum an
+    /// earlier seed of its head found ([`seed_search`]) is not descended
+    /// again: it would give that point.
     #[allow(clippy::too_many_arguments)]
     pub fn blend_points(
         &self,
@@ -777,6 +781,40 @@ impl RailsAlongTrack {
         rail_lateral_m: f64,
         seeds: [&[ContactPoint]; 2],
         out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
+    ) -> usize {
+        self.blend_points_with(a, b, w, side, relative, rail_lateral_m, seeds, out, true)
+    }
+
+    /// [`Self::blend_points`] descending every seed to its minimum, none
+    /// left out for the basin it starts in: the reference the walk of
+    /// [`seed_search`] is tested against.
+    #[allow(clippy::too_many_arguments)]
+    pub fn blend_points_every_seed(
+        &self,
+        a: usize,
+        b: usize,
+        w: f64,
+        side: Side,
+        relative: &WheelsetPose,
+        rail_lateral_m: f64,
+        seeds: [&[ContactPoint]; 2],
+        out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
+    ) -> usize {
+        self.blend_points_with(a, b, w, side, relative, rail_lateral_m, seeds, out, false)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn blend_points_with(
+        &self,
+        a: usize,
+        b: usize,
+        w: f64,
+        side: Side,
+        relative: &WheelsetPose,
+        rail_lateral_m: f64,
+        seeds: [&[ContactPoint]; 2],
+        out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
+        walk: bool,
     ) -> usize {
         let (sa, sb) = (&self.distinct[a], &self.distinct[b]);
         let geom = [&sa.geometry, &sb.geometry];
@@ -820,7 +858,12 @@ impl RailsAlongTrack {
                 }) else {
                     continue;
                 };
-                let Some((u, g)) = head_minimum(&head, seed.wheel_y_m) else {
+                let known = |f: &mut dyn FnMut(f64)| {
+                    for q in out[..n].iter().filter(|q| walk && q.pieces == pieces) {
+                        f(q.point.wheel_y_m);
+                    }
+                };
+                let Some((u, g)) = seed_search(&head, seed.wheel_y_m, known) else {
                     continue;
                 };
                 // One minimum, one point.
@@ -931,6 +974,51 @@ impl RailsAlongTrack {
     }
 }
 
+/// The minimum a seed at `u0` on `head` leads to ([`head_minimum`]), or
+/// `None` where that is none or one already found: `known` calls its
+/// argument with the places of the minima found on the head so far. From
+/// `u0` the way downhill (`g'` at `u0`) is walked towards the nearest known
+/// minimum that way, `g'` sampled at most [`SEARCH_STEP_M`] apart, the
+/// descent's longest step (finer than any minimum is wide, so that none is
+/// stepped over); where every sample still points towards it, the seed lies
+/// in that minimum's basin (its descent would step the same way into the
+/// same minimum, within [`SAME_MINIMUM_M`] of it, and be dropped as that
+/// point). Otherwise (a sample turning uphill: a minimum on the way; no
+/// known minimum downhill; off the head) the seed is descended
+/// ([`head_minimum`], its first evaluation the walk's). On the coupled
+/// paper turnout's approach a third seed a wheel, a table point of the
+/// interpolant's tread lobes 1.4 to 1.8 mm from the one fitted minimum,
+/// took 10 to 12 evaluations to arrive there; the walk takes 6 to 8, and a
+/// seed 0.05 mm from a found minimum one.
+fn seed_search(
+    head: &BlendedHead,
+    u0: f64,
+    known: impl Fn(&mut dyn FnMut(f64)),
+) -> Option<(f64, f64)> {
+    let first = head.gap_derivatives(u0);
+    if let Some(d) = first.filter(|d| d[1] != 0.0) {
+        let dir = -d[1].signum();
+        let mut nearest: Option<f64> = None;
+        known(&mut |m| {
+            if (m - u0) * dir > 0.0 && nearest.is_none_or(|x| (m - u0).abs() < (x - u0).abs()) {
+                nearest = Some(m);
+            }
+        });
+        if let Some(m) = nearest {
+            let steps = ((m - u0).abs() / SEARCH_STEP_M).ceil().max(1.0) as usize;
+            let h = (m - u0) / steps as f64;
+            let downhill = (1..steps).all(|k| match head.gap_derivatives(u0 + h * k as f64) {
+                Some(e) => e[1] * dir < 0.0,
+                None => false,
+            });
+            if downhill {
+                return None;
+            }
+        }
+    }
+    head_minimum(head, u0, first)
+}
+
 /// The contact point's place on `head` from a seed at `u0`, and its gap:
 /// the minimum of the fitted shapes' gap, where the wheel's and the head's
 /// fitted tangents are parallel ([`BlendedHead::gap_derivatives`],
@@ -941,9 +1029,16 @@ impl RailsAlongTrack {
 /// ([`local_minimum`], the search before). Without that the point was lost
 /// there: on the irregular paper turnout's switch rail (s = 63.99 m, the
 /// left wheel) the wheel lost its contact for a step and landed at 82 kN.
-fn head_minimum(head: &BlendedHead, u0: f64) -> Option<(f64, f64)> {
-    fitted_gap_minimum(|u| head.gap_derivatives(u), u0)
-        .or_else(|| local_minimum(&|u| head.gap_m(u), u0))
+/// `first` is the evaluation at `u0`, taken already ([`seed_search`]'s
+/// walk; the same bits as evaluating it here: the evaluation depends on `u`
+/// alone).
+fn head_minimum(head: &BlendedHead, u0: f64, first: Option<[f64; 3]>) -> Option<(f64, f64)> {
+    let mut first = Some(first);
+    let f = |u: f64| match first.take() {
+        Some(d) if u.to_bits() == u0.to_bits() => d,
+        _ => head.gap_derivatives(u),
+    };
+    fitted_gap_minimum(f, u0).or_else(|| local_minimum(&|u| head.gap_m(u), u0))
 }
 
 /// The minimum of `f` (the interpolant's gap) nearest to `u0` along the

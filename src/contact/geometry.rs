@@ -105,7 +105,7 @@ pub const GAUGE_HEIGHT_M: f64 = 0.014;
 /// Sampling step of the gap along the wheel profile before refinement (m):
 /// finer than any gap minimum is wide (the narrowest, flange on gauge corner,
 /// spans millimetres).
-const SEARCH_STEP_M: f64 = 2.5e-4;
+pub(crate) const SEARCH_STEP_M: f64 = 2.5e-4;
 
 /// Two points at neighbouring table nodes are the same contact point when on
 /// the same rail piece and this close on the wheel (m).

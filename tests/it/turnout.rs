@@ -754,3 +754,131 @@ fn both_wheels_find_contact_all_along_the_model() {
         s += 0.5;
     }
 }
+
+/// Issue 21: the turnout's contact search leaves out a seed whose way
+/// downhill leads into the basin of a minimum another seed of its head
+/// found (`along_track::seed_search`: `g'` sampled at most 0.25 mm apart
+/// on the way, every sample pointing downhill to that minimum). It must
+/// find every point that can carry load the search descending every seed
+/// finds: here on both wheels over the turnout's stations every 0.25 m (on
+/// and between them), the wheelset's lateral displacement from -8 to 8 mm
+/// by 0.5 mm and its roll at 0, ±3 and ±8 mrad, every point of that search
+/// within `GAP_THRESHOLD_M` of the wheel's smallest gap (the candidates
+/// for contact) is found, the same minimum (within 1 µm, the minima's
+/// tolerance, its gap within 1e-12 m), and no other. The one exception
+/// allowed: a twin minimum closer to a found one than the descent's step
+/// (0.25 mm), which the search descending every seed does not resolve
+/// either: measured on 2026-12-18, at s = 57.75 m, lateral ±8 mm, roll ∓8
+/// mrad, two flange minima 21 µm apart, 47 nm apart in depth, which that
+/// search found only because two seeds' Newton steps crossed, each landing
+/// on the twin beyond the other's; the only such cases (the left wheel
+/// and, mirrored, the right) among the 76,560 searches. A point missed a millimetre or more from every point found
+/// (a newborn flange or tread lobe) fails.
+#[test]
+fn the_seeds_walk_into_known_minima_loses_no_point() {
+    use trackdyn::contact::along_track::{Blend, BlendedPoint, MAX_BLENDED_POINTS};
+    use trackdyn::contact::geometry::{
+        ContactPoint, RailDisplacement, WheelsetPose, SEED_CAPACITY,
+    };
+    let rails = &contact().rails;
+    let st = rails.stations_s_m();
+    let (first, last) = (st[0] - 0.5, st[st.len() - 1] + 0.5);
+    let (mut calls, mut points, mut shared_heads, mut twins) = (0usize, 0usize, 0usize, 0usize);
+    let mut s_m = first;
+    while s_m <= last {
+        let (a, b, w) = match rails.at(s_m) {
+            Blend::One(k) => (k, k, 0.0),
+            Blend::Two(a, b, w) => (a, b, w),
+        };
+        for side in [Side::Left, Side::Right] {
+            for i in -16..=16 {
+                for roll_mrad in [-8.0, -3.0, 0.0, 3.0, 8.0] {
+                    let pose = WheelsetPose {
+                        lateral_m: 0.0005 * f64::from(i),
+                        vertical_m: 0.0,
+                        roll_rad: 1e-3 * roll_mrad,
+                    };
+                    let rail = RailDisplacement::default();
+                    let mut seeds_a = [ContactPoint::default(); SEED_CAPACITY];
+                    let mut seeds_b = [ContactPoint::default(); SEED_CAPACITY];
+                    let (na, _) = rails
+                        .contact(a)
+                        .table
+                        .seeds(side, &pose, &rail, &mut seeds_a);
+                    let (nb, _) = if b != a {
+                        rails
+                            .contact(b)
+                            .table
+                            .seeds(side, &pose, &rail, &mut seeds_b)
+                    } else {
+                        (0, false)
+                    };
+                    let seeds = [&seeds_a[..na], &seeds_b[..nb]];
+                    let mut new = [BlendedPoint::default(); MAX_BLENDED_POINTS];
+                    let mut all = [BlendedPoint::default(); MAX_BLENDED_POINTS];
+                    let n = rails.blend_points(a, b, w, side, &pose, 0.0, seeds, &mut new);
+                    let m =
+                        rails.blend_points_every_seed(a, b, w, side, &pose, 0.0, seeds, &mut all);
+                    let (new, all) = (&new[..n], &all[..m]);
+                    let at = format!(
+                        "s {s_m:.2} m, {side:?}, lateral {:.1} mm, roll {roll_mrad} mrad",
+                        0.5 * f64::from(i)
+                    );
+                    let smallest = all.iter().map(|q| q.gap_m).fold(f64::INFINITY, f64::min);
+                    let same = |p: &BlendedPoint, q: &BlendedPoint| {
+                        p.pieces == q.pieces && (p.point.wheel_y_m - q.point.wheel_y_m).abs() < 1e-6
+                    };
+                    for q in all.iter().filter(|q| q.gap_m <= smallest + GAP_THRESHOLD_M) {
+                        if let Some(p) = new.iter().find(|p| same(p, q)) {
+                            assert!(
+                                (p.gap_m - q.gap_m).abs() < 1e-10,
+                                "{at}: {:?} {:?}",
+                                (p.gap_m, p.point.wheel_y_m),
+                                (q.gap_m, q.point.wheel_y_m)
+                            );
+                            continue;
+                        }
+                        let twin = new.iter().any(|p| {
+                            p.pieces == q.pieces
+                                && (p.point.wheel_y_m - q.point.wheel_y_m).abs() < 2.5e-4
+                                && (p.gap_m - q.gap_m).abs() < 1e-6
+                        });
+                        assert!(
+                            twin,
+                            "{at}: the point at {:.4} mm (gap {:.4} mm) missed; found {:?}",
+                            q.point.wheel_y_m * 1e3,
+                            q.gap_m * 1e3,
+                            new.iter()
+                                .map(|p| (p.pieces, p.point.wheel_y_m, p.gap_m))
+                                .collect::<Vec<_>>()
+                        );
+                        twins += 1;
+                    }
+                    for p in new {
+                        assert!(
+                            all.iter().any(|q| same(p, q)),
+                            "{at}: {p:?} is no point of every seed's search"
+                        );
+                    }
+                    calls += 1;
+                    points += m;
+                    shared_heads += all
+                        .windows(2)
+                        .filter(|x| x[0].pieces == x[1].pieces)
+                        .count();
+                }
+            }
+        }
+        s_m += 0.25;
+    }
+    eprintln!(
+        "{calls} searches, {points} points, {shared_heads} pairs of points on one head, {twins} twins within the step"
+    );
+    // Searches with several points on one head (where seeds fall into a
+    // basin another seed descended) are there to be checked.
+    assert!(
+        calls > 70_000 && shared_heads > 3_000,
+        "{calls} {shared_heads}"
+    );
+    assert!(twins <= 4, "{twins} twins within the step unresolved");
+}

@@ -162,8 +162,11 @@ pub fn fitted_gap_minimum(
             step = 0.5 * (lo + hi) - u;
         }
         if step.abs() <= MINIMUM_TOLERANCE_M {
-            let next = u + step;
-            return f(next).and_then(|e| (e[2] >= 0.0).then_some((next, e[0])));
+            // `u` is within the tolerance of the minimum: its place and gap
+            // (the gap at `u + step` differs by `g' step`, under 1e-17 m),
+            // without evaluating there (a descent from the minimum's own
+            // neighbourhood took two evaluations, now one).
+            return (d[2] >= 0.0).then_some((u, d[0]));
         }
         (u, d) = step_on_profiles(&mut f, u, step)?;
     }
