@@ -108,8 +108,11 @@ pub(crate) fn height_derivatives(slope_rad: f64, curvature_per_m: f64) -> (f64, 
 /// lands within an interval in a step or two. The result is a true local
 /// minimum (`g'` changes from negative to positive there) placed within
 /// [`MINIMUM_TOLERANCE_M`], with its gap; `None` when the descent leaves
-/// the profiles or does not converge. From a table point a cell away it
-/// takes two to four evaluations.
+/// the profiles or does not converge. Counted on the coupled paper
+/// turnout's approach (2026-12-18, before its last evaluation was saved,
+/// one fewer now): 4–5 evaluations from a seed 0.05 mm from its minimum,
+/// 7 from 0.27 mm, 10–12 from 1.4–1.8 mm (the steps of at most
+/// [`SEARCH_STEP_M`]), 2.4 on average from the previous step's minimum.
 pub fn fitted_gap_minimum(
     mut f: impl FnMut(f64) -> Option<[f64; 3]>,
     u0: f64,
