@@ -384,6 +384,53 @@ pub fn build_table_file(threads: usize) -> Result<Vec<u8>, ExactError> {
     Ok(bytes)
 }
 
+/// The planar and total magnitudes of reduced creepages (`X ≥ 0`, `S ≥ 0`).
+#[derive(Clone, Copy, Debug)]
+struct Polar {
+    /// `√(X² + Y²)`.
+    planar: f64,
+    /// `√(X² + Y² + S²)`.
+    magnitude: f64,
+}
+
+impl Polar {
+    /// Square roots of sums of squares, not libm's `hypot` (two calls in a
+    /// chain, 14 % of the lookup's time in `perf record` of the bench): the
+    /// two roots run side by side. `hypot` only where a square overflows
+    /// (creepages beyond 1e150 saturation creepages, a patch with next to
+    /// no load), so that such a patch still saturates rather than leaves
+    /// the table; non-finite input stays non-finite.
+    #[inline(always)]
+    fn of(x: f64, y: f64, spin: f64) -> Self {
+        let planar_squared = x * x + y * y;
+        let squared = planar_squared + spin * spin;
+        if squared.is_finite() {
+            Self {
+                planar: planar_squared.sqrt(),
+                magnitude: squared.sqrt(),
+            }
+        } else {
+            let planar = x.hypot(y);
+            Self {
+                planar,
+                magnitude: planar.hypot(spin),
+            }
+        }
+    }
+}
+
+/// The `θ` axis's coordinate (node units) of reduced creepages `X ≥ 0`.
+#[inline(always)]
+fn theta_coordinate(y: f64, x: f64) -> f64 {
+    (angle::atan2_right_half(y, x) + FRAC_PI_2) / PI * (THETA_NODES - 1) as f64
+}
+
+/// The `ψ` axis's coordinate (node units) of reduced creepages `S ≥ 0`.
+#[inline(always)]
+fn psi_coordinate(spin: f64, planar: f64) -> f64 {
+    angle::atan2_nonnegative(spin, planar) / FRAC_PI_2 * (PSI_NODES - 1) as f64
+}
+
 impl ExactTable {
     /// The table in `bytes` (a file of [`build_table_file`]); `None` when
     /// its header is not this build's layout.
@@ -466,12 +513,10 @@ impl ExactTable {
             all,
             fx_sign,
         } = super::fastsim::reduced_by_symmetry(c.x, c.y, c.spin);
-        // `hypot`, not `sqrt(x² + y²)` (8 % of the lookup's time): the
-        // latter's rounding alone moved the irregular paper turnout's start
-        // at 12 m to a static equilibrium that the stability check refuses
-        // (docs/tangential-contact.md, "Speed of the lookup").
-        let planar = x.hypot(y);
-        let m = planar.hypot(spin);
+        let Polar {
+            planar,
+            magnitude: m,
+        } = Polar::of(x, y, spin);
         let ln_r = ratio_b_over_a.ln();
         if !(m.is_finite() && ln_r.abs() <= RATIO_MAX.ln()) {
             return None;
@@ -485,8 +530,8 @@ impl ExactTable {
             // lookup's time in profiles of the bench): `1 + M/M₀` rounds by
             // 1e-16, 1e-16 of a magnitude cell.
             (1.0 + m_node / MAGNITUDE_KNEE).ln() * self.magnitude_coordinate,
-            (y.atan2(x) + FRAC_PI_2) / PI * (THETA_NODES - 1) as f64,
-            spin.atan2(planar) / FRAC_PI_2 * (PSI_NODES - 1) as f64,
+            theta_coordinate(y, x),
+            psi_coordinate(spin, planar),
             (ln_r / RATIO_MAX.ln() + 1.0) * 0.5 * (RATIO_NODES - 1) as f64,
         ];
         // Cubic (Catmull–Rom) along the two directions, linear along the
@@ -994,5 +1039,6 @@ pub fn creep_forces_of_steel(
     })
 }
 
+mod angle;
 #[cfg(test)]
 mod tests;

@@ -518,14 +518,89 @@ fn where_the_error_lives() {
 }
 
 /// The lookup equals [`reference_normalised`], the lookup before it was
-/// made faster, to the bit: over random creepages in all directions from
-/// 1e-7 to 100 times saturation and axis ratios beyond both ends, and at
-/// the special places of the axes (creepage on a node, at the θ axis's
-/// mirror `X = 0`, no spin, spin alone, the ratio's ends and nodes, past
-/// the largest magnitude).
+/// made faster, to the bit, over [`lookup_cases`].
 #[test]
 fn the_lookup_is_the_reference_lookup_to_the_bit() {
     let table = ExactTable::shipped().unwrap();
+    let bits = |v: Option<[f64; LANES]>| v.map(|v| v.map(f64::to_bits));
+    for (r, c) in lookup_cases() {
+        assert_eq!(
+            bits(table.normalised(c, r)),
+            bits(reference_normalised(table, c, r, false)),
+            "b/a {r}, {c:?}"
+        );
+    }
+}
+
+/// The lookup with its own magnitudes and angles differs from the one with
+/// libm's `hypot` and `atan2` by rounding only: over the cases of
+/// `the_lookup_is_the_reference_lookup_to_the_bit`, by at most 1e-12 of
+/// the normalised values (which are of order 1; the coordinates differ by
+/// a few units in the last place, and the interpolation's slope in them is
+/// of order 1 a node). A wrong angle (a coefficient, a branch, a
+/// quadrant) or magnitude moves them by a node's worth, 1e-3 and more.
+/// Pure spin aside (`X = Y = 0`): there libm's `atan2(−0, −0) = −π` put a
+/// negative spin's `θ` at the axis's end, while the rotation back took
+/// `θ = 0` (`pure_spin_is_odd_in_the_spin`).
+#[test]
+fn the_lookup_is_the_libm_lookup_to_rounding() {
+    let table = ExactTable::shipped().unwrap();
+    let mut worst = 0.0f64;
+    for (r, c) in lookup_cases()
+        .into_iter()
+        .filter(|(_, c)| c.x != 0.0 || c.y != 0.0)
+    {
+        let (ours, libm) = (
+            table.normalised(c, r),
+            reference_normalised(table, c, r, true),
+        );
+        assert_eq!(ours.is_some(), libm.is_some(), "b/a {r}, {c:?}");
+        if let (Some(ours), Some(libm)) = (ours, libm) {
+            for (a, b) in ours.iter().zip(&libm) {
+                let scale = b.abs().max(1.0);
+                worst = worst.max((a - b).abs() / scale);
+            }
+        }
+    }
+    assert!(worst < 1e-12, "worst {worst:e}");
+}
+
+/// Spin alone gives forces odd in the spin, to the bit: the patch and the
+/// table are symmetric. With libm's `atan2`, a negative spin's reduced
+/// creepages `(−0, −0)` gave `θ = −π` (clamped to the axis's end, `−π/2`)
+/// where a positive spin's gave 0, and the longitudinal force of pure
+/// spin at b/a = 0.25 was 1e-3 of μN where the positive spin's is 3e-7.
+#[test]
+fn pure_spin_is_odd_in_the_spin() {
+    let table = ExactTable::shipped().unwrap();
+    for r in [0.25, 0.5, 1.0, 2.0, 4.0] {
+        for spin in [1e-4, 0.022, 0.7, 3.0, 40.0] {
+            let at = |spin: f64| {
+                let c = SaturationCreepages {
+                    x: 0.0,
+                    y: 0.0,
+                    spin,
+                };
+                table.normalised(c, r).unwrap()
+            };
+            let (positive, negative) = (at(spin), at(-spin));
+            for lane in 0..3 {
+                assert_eq!(
+                    negative[lane].to_bits(),
+                    (-positive[lane]).to_bits(),
+                    "b/a {r}, spin {spin}, lane {lane}: {positive:?} {negative:?}"
+                );
+            }
+            assert_eq!(negative[3..], positive[3..]);
+        }
+    }
+}
+
+/// Creepages in all directions from 1e-7 to 100 times saturation and axis
+/// ratios beyond both ends, and the special places of the axes (creepage on
+/// a node, at the θ axis's mirror `X = 0`, no spin, spin alone, the ratio's
+/// ends and nodes, past the largest magnitude).
+fn lookup_cases() -> Vec<(f64, SaturationCreepages)> {
     let mut rng = Lcg(23);
     let mut cases = Vec::new();
     for _ in 0..200_000 {
@@ -595,14 +670,7 @@ fn the_lookup_is_the_reference_lookup_to_the_bit() {
             ));
         }
     }
-    let bits = |v: Option<[f64; LANES]>| v.map(|v| v.map(f64::to_bits));
-    for (r, c) in cases {
-        assert_eq!(
-            bits(table.normalised(c, r)),
-            bits(reference_normalised(table, c, r)),
-            "b/a {r}, {c:?}"
-        );
-    }
+    cases
 }
 
 /// The lookup's two kernels, with AVX and one lane at a time, give the same
@@ -644,13 +712,16 @@ fn the_lookups_kernels_agree_to_the_bit() {
 /// The lookup as it was before its weights were hoisted and both magnitude
 /// nodes summed in one pass (main at 3947669, comments left out): each axis
 /// its own `len` terms, `w1 w2 w3` per node, one magnitude node at a time.
-/// [`ExactTable::normalised`] must equal it to the bit
-/// (`the_lookup_is_the_reference_lookup_to_the_bit`).
+/// [`ExactTable::normalised`] must equal it to the bit with the lookup's
+/// magnitudes and angles (`the_lookup_is_the_reference_lookup_to_the_bit`);
+/// `libm` takes them from libm's `hypot` and `atan2` instead, as the lookup
+/// did until main at 75674d3 (`the_lookup_is_the_libm_lookup_to_rounding`).
 #[allow(clippy::needless_range_loop)]
 fn reference_normalised(
     table: &ExactTable,
     c: SaturationCreepages,
     ratio_b_over_a: f64,
+    libm: bool,
 ) -> Option<[f64; LANES]> {
     let (mut x, mut y, mut spin) = (c.x, c.y, c.spin);
     let mut all = 1.0;
@@ -663,8 +734,13 @@ fn reference_normalised(
         x = -x;
         fx_sign = -1.0;
     }
-    let planar = x.hypot(y);
-    let m = planar.hypot(spin);
+    let (planar, m) = if libm {
+        let planar = x.hypot(y);
+        (planar, planar.hypot(spin))
+    } else {
+        let p = Polar::of(x, y, spin);
+        (p.planar, p.magnitude)
+    };
     let ln_r = ratio_b_over_a.ln();
     if !(m.is_finite() && ln_r.abs() <= RATIO_MAX.ln()) {
         return None;
@@ -675,8 +751,16 @@ fn reference_normalised(
     let m_node = m.min(MAGNITUDE_MAX);
     let coords = [
         (1.0 + m_node / MAGNITUDE_KNEE).ln() * table.magnitude_coordinate,
-        (y.atan2(x) + FRAC_PI_2) / PI * (THETA_NODES - 1) as f64,
-        spin.atan2(planar) / FRAC_PI_2 * (PSI_NODES - 1) as f64,
+        if libm {
+            (y.atan2(x) + FRAC_PI_2) / PI * (THETA_NODES - 1) as f64
+        } else {
+            theta_coordinate(y, x)
+        },
+        if libm {
+            spin.atan2(planar) / FRAC_PI_2 * (PSI_NODES - 1) as f64
+        } else {
+            psi_coordinate(spin, planar)
+        },
         (ln_r / RATIO_MAX.ln() + 1.0) * 0.5 * (RATIO_NODES - 1) as f64,
     ];
     let mut axes = [ReferenceAxis::default(); 4];
