@@ -767,9 +767,11 @@ impl RailsAlongTrack {
     /// between the stations moves with the blend. Sorted by wheel position;
     /// returns the count.
     ///
-    /// A seed whose way downhill leads into the basin of a minimum an
-    /// earlier seed of its head found ([`seed_search`]) is not descended
-    /// again: it would give that point.
+    /// With [`SeedDescent::SkipKnownBasins`] (the runs' search) a seed whose
+    /// way downhill leads into the basin of a minimum an earlier seed of its
+    /// head found ([`seed_search`]) is not descended again: it would give
+    /// that point. [`SeedDescent::Every`] descends every seed, the reference
+    /// the walk is tested against.
     #[allow(clippy::too_many_arguments)]
     pub fn blend_points(
         &self,
@@ -781,41 +783,9 @@ impl RailsAlongTrack {
         rail_lateral_m: f64,
         seeds: [&[ContactPoint]; 2],
         out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
+        descent: SeedDescent,
     ) -> usize {
-        self.blend_points_with(a, b, w, side, relative, rail_lateral_m, seeds, out, true)
-    }
-
-    /// [`Self::blend_points`] descending every seed to its minimum, none
-    /// left out for the basin it starts in: the reference the walk of
-    /// [`seed_search`] is tested against.
-    #[allow(clippy::too_many_arguments)]
-    pub fn blend_points_every_seed(
-        &self,
-        a: usize,
-        b: usize,
-        w: f64,
-        side: Side,
-        relative: &WheelsetPose,
-        rail_lateral_m: f64,
-        seeds: [&[ContactPoint]; 2],
-        out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
-    ) -> usize {
-        self.blend_points_with(a, b, w, side, relative, rail_lateral_m, seeds, out, false)
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn blend_points_with(
-        &self,
-        a: usize,
-        b: usize,
-        w: f64,
-        side: Side,
-        relative: &WheelsetPose,
-        rail_lateral_m: f64,
-        seeds: [&[ContactPoint]; 2],
-        out: &mut [BlendedPoint; MAX_BLENDED_POINTS],
-        walk: bool,
-    ) -> usize {
+        let walk = descent == SeedDescent::SkipKnownBasins;
         let (sa, sb) = (&self.distinct[a], &self.distinct[b]);
         let geom = [&sa.geometry, &sb.geometry];
         let si = match side {
@@ -972,6 +942,16 @@ impl RailsAlongTrack {
         out[..kept].sort_by(|x, y| x.point.wheel_y_m.total_cmp(&y.point.wheel_y_m));
         kept
     }
+}
+
+/// Which seeds [`RailsAlongTrack::blend_points`] descends to their minima.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SeedDescent {
+    /// All but those whose way downhill leads into a minimum already found
+    /// on their head ([`seed_search`]): the runs' search.
+    SkipKnownBasins,
+    /// Every seed: the search before the walk, its reference in tests.
+    Every,
 }
 
 /// The minimum a seed at `u0` on `head` leads to ([`head_minimum`]), or

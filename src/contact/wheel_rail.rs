@@ -41,7 +41,7 @@
 //! station pair in use, so plain track costs what it did before.
 
 use crate::contact::along_track::{
-    Blend, BlendedHead, BlendedPoint, HeadSamples, RailsAlongTrack, StationContact,
+    Blend, BlendedHead, BlendedPoint, HeadSamples, RailsAlongTrack, SeedDescent, StationContact,
     BETWEEN_SAMPLES, MAX_BLENDED_POINTS,
 };
 use crate::contact::fastsim::Creepages;
@@ -592,6 +592,7 @@ impl WheelRailModel {
             rail.y_m,
             [&seeds_a[..na], &seeds_b[..nb]],
             &mut blended,
+            SeedDescent::SkipKnownBasins,
         );
         for (c, q) in cands.iter_mut().zip(&blended[..n]) {
             *c = Candidate {

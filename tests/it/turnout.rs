@@ -776,7 +776,7 @@ fn both_wheels_find_contact_all_along_the_model() {
 /// (a newborn flange or tread lobe) fails.
 #[test]
 fn the_seeds_walk_into_known_minima_loses_no_point() {
-    use trackdyn::contact::along_track::{Blend, BlendedPoint, MAX_BLENDED_POINTS};
+    use trackdyn::contact::along_track::{Blend, BlendedPoint, SeedDescent, MAX_BLENDED_POINTS};
     use trackdyn::contact::geometry::{
         ContactPoint, RailDisplacement, WheelsetPose, SEED_CAPACITY,
     };
@@ -816,9 +816,9 @@ fn the_seeds_walk_into_known_minima_loses_no_point() {
                     let seeds = [&seeds_a[..na], &seeds_b[..nb]];
                     let mut new = [BlendedPoint::default(); MAX_BLENDED_POINTS];
                     let mut all = [BlendedPoint::default(); MAX_BLENDED_POINTS];
-                    let n = rails.blend_points(a, b, w, side, &pose, 0.0, seeds, &mut new);
-                    let m =
-                        rails.blend_points_every_seed(a, b, w, side, &pose, 0.0, seeds, &mut all);
+                    let (walked, every) = (SeedDescent::SkipKnownBasins, SeedDescent::Every);
+                    let n = rails.blend_points(a, b, w, side, &pose, 0.0, seeds, &mut new, walked);
+                    let m = rails.blend_points(a, b, w, side, &pose, 0.0, seeds, &mut all, every);
                     let (new, all) = (&new[..n], &all[..m]);
                     let at = format!(
                         "s {s_m:.2} m, {side:?}, lateral {:.1} mm, roll {roll_mrad} mrad",

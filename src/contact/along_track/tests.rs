@@ -202,7 +202,17 @@ fn tread_normal_force_n(rails: &RailsAlongTrack, lateral_m: f64) -> (f64, Contac
         ..ContactPoint::default()
     };
     let mut out = [BlendedPoint::default(); MAX_BLENDED_POINTS];
-    let n = rails.blend_points(0, 0, 0.0, Side::Left, &pose, 0.0, [&[seed], &[]], &mut out);
+    let n = rails.blend_points(
+        0,
+        0,
+        0.0,
+        Side::Left,
+        &pose,
+        0.0,
+        [&[seed], &[]],
+        &mut out,
+        SeedDescent::SkipKnownBasins,
+    );
     assert_eq!(n, 1, "one tread point at {lateral_m} m");
     let p = out[0].point;
     let (a, b) = p.curvature_sums_per_m();
@@ -379,6 +389,7 @@ fn blend_points_keeps_the_slopes_it_sampled_between_two_points() {
             0.0,
             [&seeds[..], &[]],
             &mut out,
+            SeedDescent::SkipKnownBasins,
         );
         let head = BlendedHead::new(
             [&geom, &geom],
