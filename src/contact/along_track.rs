@@ -29,9 +29,9 @@ use std::cell::Cell;
 use std::sync::Arc;
 
 use crate::contact::geometry::{
-    fitted_gap_minimum, sample_place, ContactGeometry, ContactPoint, ContactTable, RailPiece,
-    RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide, WheelsetDimensions,
-    WheelsetPose, SEARCH_STEP_M,
+    fitted_gap_minimum, fitted_gap_minimum_from, sample_place, ContactGeometry, ContactPoint,
+    ContactTable, RailPiece, RailPieceKind, RailSide, RolledPose, Side, TableGrid, TableSide,
+    WheelsetDimensions, WheelsetPose, SEARCH_STEP_M,
 };
 use crate::contact::profile::Profile;
 use crate::InputError;
@@ -1010,15 +1010,11 @@ fn seed_search(
 /// there: on the irregular paper turnout's switch rail (s = 63.99 m, the
 /// left wheel) the wheel lost its contact for a step and landed at 82 kN.
 /// `first` is the evaluation at `u0`, taken already ([`seed_search`]'s
-/// walk; the same bits as evaluating it here: the evaluation depends on `u`
-/// alone).
+/// walk).
 fn head_minimum(head: &BlendedHead, u0: f64, first: Option<[f64; 3]>) -> Option<(f64, f64)> {
-    let mut first = Some(first);
-    let f = |u: f64| match first.take() {
-        Some(d) if u.to_bits() == u0.to_bits() => d,
-        _ => head.gap_derivatives(u),
-    };
-    fitted_gap_minimum(f, u0).or_else(|| local_minimum(&|u| head.gap_m(u), u0))
+    first
+        .and_then(|d0| fitted_gap_minimum_from(|u| head.gap_derivatives(u), u0, d0))
+        .or_else(|| local_minimum(&|u| head.gap_m(u), u0))
 }
 
 /// The minimum of `f` (the interpolant's gap) nearest to `u0` along the

@@ -713,7 +713,10 @@ impl ContactGeometry {
 
 mod search;
 pub(crate) use search::golden_section_minimum;
-pub use search::{fitted_gap_minimum, gap_minimum, gap_ridge, gap_ridge_sampled, sample_place};
+pub use search::{
+    fitted_gap_minimum, fitted_gap_minimum_from, gap_minimum, gap_ridge, gap_ridge_sampled,
+    sample_place,
+};
 
 mod table;
 pub use table::{ContactTable, TableGrid, TableSide};

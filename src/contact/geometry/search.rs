@@ -117,8 +117,19 @@ pub fn fitted_gap_minimum(
     mut f: impl FnMut(f64) -> Option<[f64; 3]>,
     u0: f64,
 ) -> Option<(f64, f64)> {
+    let d0 = f(u0)?;
+    fitted_gap_minimum_from(f, u0, d0)
+}
+
+/// [`fitted_gap_minimum`] with `d0 = f(u0)` evaluated already (a caller that
+/// looked at the slope there before deciding to descend).
+pub fn fitted_gap_minimum_from(
+    mut f: impl FnMut(f64) -> Option<[f64; 3]>,
+    u0: f64,
+    d0: [f64; 3],
+) -> Option<(f64, f64)> {
     const MAX_ITERATIONS: usize = 100;
-    let (mut u, mut d) = (u0, f(u0)?);
+    let (mut u, mut d) = (u0, d0);
     // g' < 0 at `lo`, > 0 at `hi` (the values kept for false position).
     let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
     let (mut slope_lo, mut slope_hi) = (0.0, 0.0);

@@ -89,19 +89,7 @@ pub(super) fn atan2_right_half(y: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A fixed sequence of pseudo-random numbers in [0, 1) (SplitMix64).
-    fn uniforms(seed: u64) -> impl Iterator<Item = f64> {
-        let mut s = seed;
-        std::iter::repeat_with(move || {
-            s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = s;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            z ^= z >> 31;
-            (z >> 11) as f64 / (1u64 << 53) as f64
-        })
-    }
+    use crate::random::SplitMix64;
 
     /// Within 4 units in the last place of libm's `atan2` (itself within
     /// one of the true angle) over pairs spanning twenty decades, both
@@ -109,7 +97,7 @@ mod tests {
     /// coefficient or reduction errs by far more.
     #[test]
     fn angles_agree_with_libm() {
-        let mut u = uniforms(7);
+        let mut rng = SplitMix64::new(7);
         let mut worst_ulps = 0.0f64;
         let mut check = |num: f64, den: f64| {
             let (ours, libm) = (atan2_nonnegative(num, den), num.atan2(den));
@@ -117,12 +105,12 @@ mod tests {
             worst_ulps = worst_ulps.max((ours - libm).abs() / ulp);
         };
         for _ in 0..200_000 {
-            let num = 10f64.powf(20.0 * u.next().unwrap() - 10.0);
-            let den = 10f64.powf(20.0 * u.next().unwrap() - 10.0);
+            let num = 10f64.powf(20.0 * rng.next_f64() - 10.0);
+            let den = 10f64.powf(20.0 * rng.next_f64() - 10.0);
             check(num, den);
             check(den, num);
             // Near the reduction's switch and the diagonal.
-            let near = 1.0 + 1e-6 * (u.next().unwrap() - 0.5);
+            let near = 1.0 + 1e-6 * (rng.next_f64() - 0.5);
             check(TAN_PI_8 * near * den, den);
             check(near * den, den);
         }
