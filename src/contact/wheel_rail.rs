@@ -437,6 +437,44 @@ impl WheelRailModel {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The smallest vertical gap [m] (negative: an approach) of the wheel on
+    /// `side` of a wheelset in `motion` over a rail in `rail` at `s_m`: the
+    /// main point of the contact table of each station in use there, blended
+    /// linearly between two stations, with the rail's roll as
+    /// [`Self::wheel_forces`] takes it. An estimate for a static solve's
+    /// starting point (the table's interpolated point, not the forces'
+    /// search on the profiles); `None` where a table has no point.
+    pub fn vertical_gap_estimate_m(
+        &self,
+        side: Side,
+        s_m: f64,
+        motion: &WheelsetMotion,
+        rail: &RailMotion,
+    ) -> Option<f64> {
+        let phi = rail.roll_rad;
+        let pose = WheelsetPose {
+            lateral_m: motion.y_m,
+            vertical_m: motion.z_m,
+            roll_rad: motion.roll_rad - phi,
+        };
+        let rail_d = RailDisplacement {
+            lateral_m: rail.y_m - self.nominal_radius_m * phi,
+            vertical_m: rail.z_m - side.sign() * RAIL_HEAD_CENTRE_Y_M * phi,
+        };
+        let gap = |k: usize| {
+            self.rails
+                .contact(k)
+                .table
+                .lookup(side, &pose, &rail_d, 0.0)
+                .main()
+                .map(|p| p.vertical_gap_m)
+        };
+        match self.rails.at(s_m) {
+            Blend::One(k) => gap(k),
+            Blend::Two(a, b, w) => Some((1.0 - w) * gap(a)? + w * gap(b)?),
+        }
+    }
+
     /// [`Self::wheel_forces`] of wheelset `wheelset` (0-based) with a run's
     /// memory, written into `out` (the time loop's record of the wheel,
     /// without the copies of a returned record of some 2 kB); on an error

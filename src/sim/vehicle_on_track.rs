@@ -19,6 +19,15 @@ use super::equilibrium::{self, Equilibrium, EquilibriumError, JacobianPattern};
 use super::track_model::{ImplicitContext, RailLoad, TrackModel};
 use crate::contact::wheel_rail::{ContactError, ContactMemory, WheelForces, WheelRailModel};
 
+/// How far [`VehicleOnTrack::seated_guess`] puts each wheel into its rail's
+/// gap [m], as [`VehicleOnTrack::initial_guess`] puts it into the nominal gap.
+const SEATED_APPROACH_M: f64 = 1e-4;
+/// Newton iterations of the seating of one wheelset (the gaps are near
+/// linear in its height and roll: two or three suffice).
+const SEATING_ITERATIONS: usize = 8;
+/// Finite-difference probe of the seating's Jacobian [m or rad].
+const SEATING_PROBE: f64 = 1e-6;
+
 /// Why a force evaluation failed: the first wheel that failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WheelError {
@@ -173,9 +182,99 @@ impl VehicleOnTrack {
         x
     }
 
+    /// A second starting point for the static solve, where
+    /// [`Self::initial_guess`]'s fails: each wheelset lowered and rolled so
+    /// that both its wheels start [`SEATED_APPROACH_M`] into their own rails'
+    /// gaps at their stations ([`WheelRailModel::vertical_gap_estimate_m`]).
+    /// The first guess lowers every wheelset by the nominal gap of the
+    /// track's first cross section (inclined rails on the shipped turnout's
+    /// approach); through a turnout the heads at a wheel's station (upright
+    /// rails, a stock and a switch rail) leave gaps up to 0.5 mm off it,
+    /// left and right apart, so that one wheel of a wheelset can start
+    /// clear of its rail and the other 0.46 mm into it (docs/model.md,
+    /// "The static equilibrium's second starting point").
+    pub fn seated_guess(&self) -> Vec<f64> {
+        let mut x = self.initial_guess();
+        let nv = self.vehicle.dof_count();
+        let s0 = self.position_s_m(0.0);
+        let v = vec![0.0; x.len()];
+        for (i, &w) in self.vehicle.wheelsets().iter().enumerate() {
+            let (Some(dz), Some(droll)) = (
+                self.vehicle.dof(w, slot::Z),
+                self.vehicle.dof(w, slot::ROLL),
+            ) else {
+                continue;
+            };
+            let s_w = self.wheelset_s_m(i, s0);
+            // Each wheel's gap at the wheelset's (z, roll).
+            let gaps = |x: &[f64]| -> Option<[f64; 2]> {
+                let motion = self.vehicle.wheelset_motion(w, x, &v);
+                let mut out = [0.0; 2];
+                for (k, side) in [Side::Left, Side::Right].into_iter().enumerate() {
+                    let mut rail = self.track.rail_motion(i, side, s_w, &x[nv..], &v[nv..])?;
+                    if let Some(irr) = self.irregularity.as_ref() {
+                        rail.shift_by(&irr.at(s_w), k, self.speed_m_s);
+                    }
+                    out[k] = self
+                        .contact
+                        .vertical_gap_estimate_m(side, s_w, &motion, &rail)?;
+                }
+                Some(out)
+            };
+            // Newton on (z, roll) for both gaps at −SEATED_APPROACH_M, with a
+            // finite-difference Jacobian: the gaps are near linear in both.
+            let mut seated = x.clone();
+            for _ in 0..SEATING_ITERATIONS {
+                let Some(g) = gaps(&seated) else { break };
+                let r = g.map(|gk| gk + SEATED_APPROACH_M);
+                if r.iter().all(|rk| rk.abs() < 1e-7) {
+                    break;
+                }
+                let mut jac = [[0.0; 2]; 2];
+                let mut ok = true;
+                for (c, d) in [dz, droll].into_iter().enumerate() {
+                    seated[d] += SEATING_PROBE;
+                    match gaps(&seated) {
+                        Some(gp) => (0..2).for_each(|k| jac[k][c] = (gp[k] - g[k]) / SEATING_PROBE),
+                        None => ok = false,
+                    }
+                    seated[d] -= SEATING_PROBE;
+                }
+                let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+                if !ok || det.abs() < 1e-6 {
+                    break;
+                }
+                seated[dz] -= (jac[1][1] * r[0] - jac[0][1] * r[1]) / det;
+                seated[droll] -= (jac[0][0] * r[1] - jac[1][0] * r[0]) / det;
+            }
+            x[dz] = seated[dz];
+            x[droll] = seated[droll];
+        }
+        x
+    }
+
     /// The static equilibrium at t = 0, forces converged to `tolerance` [N].
+    /// Solved from [`Self::initial_guess`]; where Newton's method does not
+    /// converge from there, once more from [`Self::seated_guess`] (the
+    /// first attempt's error is returned if that fails too).
     pub fn equilibrium(&mut self, tolerance: f64) -> Result<Equilibrium, EquilibriumError> {
-        let (guess, rates) = (self.initial_guess(), self.rate_unknowns());
+        let guess = self.initial_guess();
+        match self.equilibrium_from(&guess, tolerance) {
+            Err(first @ EquilibriumError::NoConvergence { .. }) => {
+                let seated = self.seated_guess();
+                self.equilibrium_from(&seated, tolerance).map_err(|_| first)
+            }
+            found => found,
+        }
+    }
+
+    /// The static equilibrium at t = 0 solved from `guess`.
+    fn equilibrium_from(
+        &mut self,
+        guess: &[f64],
+        tolerance: f64,
+    ) -> Result<Equilibrium, EquilibriumError> {
+        let rates = self.rate_unknowns();
         let nv = self.vehicle.dof_count();
         let linear = self.track.linear_stiffness().map(|k| {
             // The track's stiffness in the system's numbering (zero over
@@ -190,7 +289,7 @@ impl VehicleOnTrack {
             None => equilibrium::solve(
                 self,
                 0.0,
-                &guess,
+                guess,
                 &rates,
                 JacobianPattern::Full,
                 tolerance,
@@ -206,7 +305,7 @@ impl VehicleOnTrack {
                     linear: &linear,
                     fd_columns: &fd_columns,
                 };
-                equilibrium::solve(self, 0.0, &guess, &rates, pattern, tolerance, 200)
+                equilibrium::solve(self, 0.0, guess, &rates, pattern, tolerance, 200)
             }
         }
     }

@@ -40,6 +40,7 @@ mod run_scenarios;
 mod scenario_files;
 mod scenario_fuzz;
 mod shipped_recordings;
+mod static_equilibrium;
 mod studies;
 mod turnout;
 mod turnout_convergence;

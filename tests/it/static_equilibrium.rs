@@ -1,0 +1,66 @@
+//! The static equilibrium before a run where the first guess leaves
+//! Newton's method crawling (docs/model.md, "The static equilibrium's
+//! second starting point").
+
+use trackdyn::scenario;
+use trackdyn::sim::{build, run};
+use trackdyn::vehicle::GRAVITY_M_S2;
+
+use crate::util::copy_with;
+
+/// The shipped coupled turnout started at s = 56 m (wheelsets 1 and 2 at
+/// 66.8 and 64.2 m, in the switch panel): the first guess puts the right
+/// wheels of both 0.46 mm into their rails and leaves the left ones clear
+/// of theirs, and Newton's method with its 1 mm step limit ended after 200
+/// iterations 1.6e4 N from the balance (main at 8131168). From each wheel's
+/// own gap it finds the equilibrium: the forces balance to the run's
+/// tolerance and the wheels carry the vehicle's weight.
+#[test]
+fn the_turnout_run_from_56_m_finds_its_static_equilibrium() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = copy_with(
+        dir.path(),
+        "paper_turnout_diverging_80kmh_coupled.json",
+        |doc| {
+            doc["run"]["start_s_m"] = serde_json::json!(56.0);
+            doc["run"]["duration_s"] = serde_json::json!(0.01);
+        },
+    );
+    let loaded = scenario::load(&path).unwrap();
+    let mut setup = build::build(&loaded).unwrap();
+    let start = run::prepare(&mut setup).unwrap();
+    let sys = &setup.system;
+    // The run's tolerance (`run::prepare`) is 1e-6 of the static wheel
+    // load, or every remaining force moving its DOF by less than 0.1 µm
+    // through the DOF's own stiffness (`equilibrium::Unknowns::negligible`):
+    // 1.5 N left here. The first guess starts at 7.1e5 N.
+    let wheel_load_n = sys.vehicle.static_wheel_load_n();
+    assert!(
+        start.equilibrium.residual < 1e-4 * wheel_load_n,
+        "{} N",
+        start.equilibrium.residual
+    );
+    // The wheels carry the weight of the vehicle of
+    // scenarios/vehicles/manchester_benchmark.json (no cant in the turnout:
+    // the frame's forces are horizontal).
+    let weight_n = sys.vehicle.total_mass_kg() * GRAVITY_M_S2;
+    let q: Vec<f64> = sys
+        .wheels
+        .iter()
+        .flat_map(|w| w.iter().map(|f| f.vertical_force_n()))
+        .collect();
+    let sum: f64 = q.iter().sum();
+    eprintln!("Q {q:.0?} N, sum {sum:.1} N, weight {weight_n:.1} N");
+    assert!(
+        (sum - weight_n).abs() < 1e-3 * weight_n,
+        "{sum} vs {weight_n}"
+    );
+    // Every wheel in contact and near its static load: the neighbouring
+    // start at 57 m, which converged before, has Q of 52 to 57 kN.
+    for (k, qk) in q.iter().enumerate() {
+        assert!(
+            (0.7 * wheel_load_n..1.3 * wheel_load_n).contains(qk),
+            "wheel {k}: {qk} N of {wheel_load_n} N"
+        );
+    }
+}
