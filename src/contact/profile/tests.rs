@@ -89,6 +89,72 @@ fn walking_shape_equals_the_separate_lookups() {
     }
 }
 
+/// `tan δ`'s series is libm's `tan` to a unit in the last place over the
+/// whole range it is used on.
+#[test]
+fn tan_series_agrees_with_libm() {
+    let mut worst = 0.0f64;
+    for i in -20000..=20000 {
+        let d = TAN_SERIES_MAX_CHANGE_RAD * i as f64 / 20000.0;
+        let (fast, libm) = (tan_small(d), d.tan());
+        worst = worst.max((fast - libm).abs() / (f64::EPSILON * libm.abs().max(f64::MIN_POSITIVE)));
+    }
+    assert!(worst <= 1.0, "{worst} ulp");
+}
+
+/// The plain-track search's tangent ([`Profile::shape_tan_at_walking`], by
+/// tan's addition formula from the points' tangents) is libm's `tan` of
+/// [`Profile::shape_at_walking`]'s angle to a few units in the last place of
+/// the tangent and of the angle's summands (times `1 + tan²θ`, the
+/// tangent's slope); height and curvature are the same bits. And it is
+/// the series, not libm's fallback, wherever the standard profiles are
+/// less steep than 80° (else it buys nothing).
+#[test]
+fn shape_tan_agrees_with_libm() {
+    let mut rng = crate::random::SplitMix64::new(12);
+    for p in [s1002(), rail_60e1().inclined((1.0f64 / 40.0).atan())] {
+        // Everywhere a wheel touches (flanks up to 80°; libm's `tan` only
+        // on the nearly vertical flange back and rail head sides).
+        for (i, shape) in p.shape.iter().enumerate() {
+            let steepest = p.slope_rad[i].abs().max(p.slope_rad[i + 1].abs());
+            assert!(
+                steepest > 80f64.to_radians() || !shape.slope_tan.is_nan(),
+                "{}: libm's tan at u = {} mm, θ = {steepest} rad",
+                p.name,
+                p.u_m[i] * 1e3
+            );
+        }
+        let (lo, hi) = p.lateral_range_m();
+        let mut probes: Vec<f64> = (0..20000)
+            .map(|_| lo + (hi - lo) * rng.next_f64())
+            .collect();
+        probes.extend(p.u_m.iter().flat_map(|&u| [u, u.next_down(), u.next_up()]));
+        probes.extend([lo - 1e-3, hi + 1e-3]);
+        let (mut c1, mut c2) = (usize::MAX, usize::MAX);
+        for u in probes {
+            let shape = p.shape_at_walking(u, &mut c1);
+            let fast = p.shape_tan_at_walking(u, &mut c2);
+            let (Some([z, theta, kappa]), Some([zf, tf, kf])) = (shape, fast) else {
+                assert_eq!(shape.is_none(), fast.is_none(), "{} at u = {u}", p.name);
+                continue;
+            };
+            assert_eq!([z, kappa].map(f64::to_bits), [zf, kf].map(f64::to_bits));
+            let libm = theta.tan();
+            // The angle is a sum, `θ_i + t Δθ`, rounded to half a unit of
+            // its larger summand's last place (near a zero of θ far more
+            // than θ's own): the scale is the interval's larger end angle.
+            let i = p.interval(u);
+            let scale = p.slope_rad[i].abs().max(p.slope_rad[i + 1].abs());
+            let tolerance = 4.0 * f64::EPSILON * (libm.abs() + scale * (1.0 + libm * libm));
+            assert!(
+                (tf - libm).abs() <= tolerance,
+                "{} at u = {u}: {tf} against libm's {libm}",
+                p.name
+            );
+        }
+    }
+}
+
 fn write(dir: &tempfile::TempDir, name: &str, text: &str) -> std::path::PathBuf {
     let p = dir.path().join(name);
     std::fs::write(&p, text).unwrap();
