@@ -125,9 +125,7 @@ impl Cubic {
 
 /// Interval `[u_i, u_{i+1})` of a profile as [`Profile::shape_at_walking`]
 /// interpolates its slope and curvature: `u_{i+1} − u_i`, and the value at
-/// `u_i` and its change to `u_{i+1}` of each; `tan θ_i` for
-/// [`Profile::shape_tan_at_walking`], `NaN` where that takes libm's `tan`
-/// instead ([`TAN_SERIES_MAX_CHANGE_RAD`], [`TAN_SERIES_MAX_TAN`]).
+/// `u_i` and its change to `u_{i+1}` of each.
 #[derive(Debug, Clone, Copy)]
 struct ShapeInterval {
     du_m: f64,
@@ -135,33 +133,6 @@ struct ShapeInterval {
     slope_change_rad: f64,
     curvature_per_m: f64,
     curvature_change_per_m: f64,
-    slope_tan: f64,
-}
-
-/// Largest change of the tangent angle over an interval for which
-/// [`Profile::shape_tan_at_walking`] sums `tan δ`'s series (to `δ¹¹`; the
-/// first term left out, `(21844/6081075) δ¹³`, is under 5e-20 there, a
-/// thousandth of the last bit of `tan δ`) [rad].
-const TAN_SERIES_MAX_CHANGE_RAD: f64 = 0.05;
-
-/// Steepest tangent (`|tan θ_i|`, about 84°) for which
-/// [`Profile::shape_tan_at_walking`] uses the addition formula: with `|tan
-/// δ| ≤ 0.05` its denominator `1 − tan θ_i tan δ` stays above 0.5, so no
-/// digits cancel.
-const TAN_SERIES_MAX_TAN: f64 = 10.0;
-
-/// `tan δ` for `|δ| ≤` [`TAN_SERIES_MAX_CHANGE_RAD`]: its Taylor series to
-/// `δ¹¹` (the coefficients are the tangent numbers' `T_{2k+1} / (2k+1)!`:
-/// 1, 1/3, 2/15, 17/315, 62/2835, 1382/155925), in Horner's form in `δ²`.
-#[inline]
-fn tan_small(delta_rad: f64) -> f64 {
-    let d2 = delta_rad * delta_rad;
-    let p: f64 = 1382.0 / 155925.0;
-    let p = p * d2 + 62.0 / 2835.0;
-    let p = p * d2 + 17.0 / 315.0;
-    let p = p * d2 + 2.0 / 15.0;
-    let p = p * d2 + 1.0 / 3.0;
-    delta_rad + p * d2 * delta_rad
 }
 
 /// Most points [`Profile::interval_walking`] walks before it looks the
@@ -297,13 +268,6 @@ impl Profile {
                 slope_change_rad: slope_rad[i + 1] - slope_rad[i],
                 curvature_per_m: curvature_per_m[i],
                 curvature_change_per_m: curvature_per_m[i + 1] - curvature_per_m[i],
-                slope_tan: if (slope_rad[i + 1] - slope_rad[i]).abs() <= TAN_SERIES_MAX_CHANGE_RAD
-                    && slope_tan[i].abs() <= TAN_SERIES_MAX_TAN
-                {
-                    slope_tan[i]
-                } else {
-                    f64::NAN
-                },
             })
             .collect();
         let buckets = Buckets::new(&u_m);
@@ -590,42 +554,6 @@ impl Profile {
         Some([
             cubic.eval(u_m),
             shape.slope_rad + t * shape.slope_change_rad,
-            shape.curvature_per_m + t * shape.curvature_change_per_m,
-        ])
-    }
-
-    /// [`Self::shape_at_walking`] with the tangent of the angle, `[z (m), tan
-    /// θ, κ (1/m)]`, for the plain-track search's gap derivatives
-    /// (`ContactGeometry::gap_derivatives`): `θ = θ_i + δ` with `δ = t Δθ`,
-    /// and `tan θ = (tan θ_i + tan δ) / (1 − tan θ_i tan δ)` from the
-    /// point's tangent (computed once, with the profile) and `tan δ`'s
-    /// series (`δ` is small: the points are 0.1–0.5 mm apart). libm's `tan`
-    /// of the interpolated angle where the interval turns by more than
-    /// [`TAN_SERIES_MAX_CHANGE_RAD`] or is steeper than
-    /// [`TAN_SERIES_MAX_TAN`]. The same value to a few units in the last
-    /// place (`shape_tan_agrees_with_libm`), in a third of the
-    /// instructions: libm's `tan` was a twentieth of the straight
-    /// moving-mass run.
-    #[inline]
-    pub fn shape_tan_at_walking(&self, u_m: f64, cursor: &mut usize) -> Option<[f64; 3]> {
-        let (lo, hi) = self.lateral_range_m();
-        if !(lo..=hi).contains(&u_m) {
-            return None;
-        }
-        let i = self.interval_walking(u_m, cursor);
-        let cubic = &self.cubics[i];
-        let shape = &self.shape[i];
-        let t = ((u_m - cubic.u0_m) / shape.du_m).clamp(0.0, 1.0);
-        let delta = t * shape.slope_change_rad;
-        let tan = if shape.slope_tan.is_nan() {
-            (shape.slope_rad + delta).tan()
-        } else {
-            let d = tan_small(delta);
-            (shape.slope_tan + d) / (1.0 - shape.slope_tan * d)
-        };
-        Some([
-            cubic.eval(u_m),
-            tan,
             shape.curvature_per_m + t * shape.curvature_change_per_m,
         ])
     }

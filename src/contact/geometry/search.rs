@@ -77,13 +77,13 @@ fn step_on_profiles(
     None
 }
 
-/// A profile's `z'` and `z''` from its fitted tangent and curvature
-/// ([`crate::contact::profile::Profile::shape_tan_at_walking`]): `z' = tan
-/// θ`, `z'' = κ (1 + z'²)^(3/2)`, the power as a product with a square root
-/// (`powf` was a sixth of a moving-mass run).
+/// A profile's `z'` and `z''` from its fitted tangent angle and curvature
+/// ([`crate::contact::profile::Profile::shape_at`]): `z' = tan θ`, `z'' =
+/// κ (1 + z'²)^(3/2)`, the power as a product with a square root (`powf`
+/// was a sixth of a moving-mass run).
 #[inline]
-pub(crate) fn height_derivatives(slope_tan: f64, curvature_per_m: f64) -> (f64, f64) {
-    let t = slope_tan;
+pub(crate) fn height_derivatives(slope_rad: f64, curvature_per_m: f64) -> (f64, f64) {
+    let t = slope_rad.tan();
     let q = 1.0 + t * t;
     (t, curvature_per_m * q * q.sqrt())
 }
@@ -549,7 +549,7 @@ impl ContactGeometry {
     /// `u_r'' = −s sin φ z_w''`): `g' = z' − z_r' u_r'` and `g'' = cos φ
     /// z_w'' − z_r'' u_r'² − z_r' u_r''`, with `z'' = κ (1 + z'²)^1.5`.
     /// `cursors` are the wheel's and the rail's profile intervals of the
-    /// previous evaluation ([`Profile::shape_tan_at_walking`]).
+    /// previous evaluation ([`Profile::shape_at_walking`]).
     pub(crate) fn gap_derivatives(
         &self,
         side: Side,
@@ -559,14 +559,14 @@ impl ContactGeometry {
         cursors: &mut [usize; 2],
     ) -> Option<[f64; 3]> {
         let piece = self.rail_side(side).pieces.get(k)?;
-        let [zw, tan_w, kappa_w] = self.wheel.shape_tan_at_walking(u, &mut cursors[0])?;
+        let [zw, slope_w, kappa_w] = self.wheel.shape_at_walking(u, &mut cursors[0])?;
         let s = side.sign();
         let (sp, cp) = (pose.sin_roll, pose.cos_roll);
         let (y, z) = self.wheel_point_of_height(side, pose, u, zw);
         let ur = s * y - piece.lateral_offset_m;
-        let [zr, tan_r, kappa_r] = piece.profile.shape_tan_at_walking(ur, &mut cursors[1])?;
-        let (dzw, ddzw) = height_derivatives(tan_w, kappa_w);
-        let (dzr, ddzr) = height_derivatives(tan_r, kappa_r);
+        let [zr, slope_r, kappa_r] = piece.profile.shape_at_walking(ur, &mut cursors[1])?;
+        let (dzw, ddzw) = height_derivatives(slope_w, kappa_w);
+        let (dzr, ddzr) = height_derivatives(slope_r, kappa_r);
         let dur = s * (cp * s - sp * dzw);
         let ddur = -s * sp * ddzw;
         let dz = sp * s + cp * dzw;
