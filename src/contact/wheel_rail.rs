@@ -363,8 +363,10 @@ pub struct PointResult {
 /// Most contact points in one wheel's forces: two cross sections' worth.
 pub const MAX_FORCE_POINTS: usize = 2 * MAX_POINTS;
 
-/// The forces of one wheel.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// The forces of one wheel. Its value is the points up to `count`; those
+/// after (left from an earlier evaluation by [`WheelForces::clear`]) are
+/// not part of it, and equality ignores them.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct WheelForces {
     /// Force on the wheelset `[Fx, Fy, Fz]` and moment about its centre
     /// `[Mx, My, Mz]`, track frame [N, N m].
@@ -390,7 +392,44 @@ pub struct WheelForces {
     pub rail_irregularity_m: [f64; 2],
 }
 
+impl PartialEq for WheelForces {
+    fn eq(&self, other: &Self) -> bool {
+        self.on_wheelset == other.on_wheelset
+            && self.on_rail_n == other.on_rail_n
+            && self.count == other.count
+            && self.points[..self.count] == other.points[..other.count]
+            && self.out_of_table == other.out_of_table
+            && self.on_rail_moment_n_m == other.on_rail_moment_n_m
+            && self.rail_irregularity_m == other.rail_irregularity_m
+    }
+}
+
 impl WheelForces {
+    /// Empties the record for a new evaluation: every field as
+    /// [`WheelForces::default`] but `out_of_table`, the points after
+    /// `count` (now 0) left as they are: rewriting the whole record, its
+    /// 1.7 kB of points included, was a copy for every evaluation of every
+    /// wheel.
+    pub(crate) fn clear(&mut self, out_of_table: bool) {
+        // Every field by name: a new field is a compile error here until it
+        // is cleared too.
+        let Self {
+            on_wheelset,
+            on_rail_n,
+            count,
+            points: _,
+            out_of_table: out,
+            on_rail_moment_n_m,
+            rail_irregularity_m,
+        } = self;
+        *on_wheelset = [0.0; 6];
+        *on_rail_n = [0.0; 3];
+        *count = 0;
+        *out = out_of_table;
+        *on_rail_moment_n_m = 0.0;
+        *rail_irregularity_m = [0.0; 2];
+    }
+
     /// Vertical force `Q` pressing the rail down [N].
     pub fn vertical_force_n(&self) -> f64 {
         -self.on_rail_n[2]
@@ -738,10 +777,7 @@ impl WheelRailModel {
     ) -> Result<(), ContactError> {
         let s = side.sign();
         let loci = yaw_loci(s, candidates, motion);
-        *out = WheelForces {
-            out_of_table,
-            ..WheelForces::default()
-        };
+        out.clear(out_of_table);
         let v = speed_m_s;
         let omega_y = v / self.nominal_radius_m + motion.spin_rate_rad_s;
         let kinematics = WheelKinematics {

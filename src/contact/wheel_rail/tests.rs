@@ -472,3 +472,38 @@ fn forces_are_continuous_in_the_rails_roll_through_table_cells() {
         (-5e-4 + 1e-3 * t) * 1e3
     );
 }
+
+/// A cleared record is a new one (its stale points after `count` are no
+/// part of its value), and equality still sees every point up to `count`.
+#[test]
+fn a_cleared_record_is_a_new_one() {
+    let mut used = WheelForces {
+        on_wheelset: [1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+        on_rail_n: [7.0, 8.0, 9.0],
+        count: 3,
+        on_rail_moment_n_m: 10.0,
+        rail_irregularity_m: [1e-3, 2e-3],
+        ..WheelForces::default()
+    };
+    for (k, p) in used.points[..3].iter_mut().enumerate() {
+        p.normal_force_n = 1e4 * (k + 1) as f64;
+    }
+    let mut cleared = used;
+    cleared.clear(true);
+    assert_eq!(
+        cleared,
+        WheelForces {
+            out_of_table: true,
+            ..WheelForces::default()
+        }
+    );
+    // The stale points are still there, unseen.
+    assert_eq!(cleared.points[2].normal_force_n, 3e4);
+    let mut other = used;
+    other.points[2].normal_force_n += 1.0;
+    assert_ne!(other, used);
+    other.count = 2;
+    let mut shorter = used;
+    shorter.count = 2;
+    assert_eq!(other, shorter);
+}
