@@ -476,6 +476,30 @@ impl WheelRailModel {
             .fold(f64::NEG_INFINITY, f64::max)
     }
 
+    /// The rail's roll φ about its head's top as the geometry takes it: the
+    /// wheelset (its pose returned) rolled by −φ about that point over an
+    /// unrolled rail, whose centre (the rail returned) moves laterally by
+    /// r0 φ and vertically by y_head φ.
+    fn geometric_frame(
+        &self,
+        side: Side,
+        motion: &WheelsetMotion,
+        rail: &RailMotion,
+    ) -> (RailMotion, WheelsetPose) {
+        let phi = rail.roll_rad;
+        let geometric = RailMotion {
+            y_m: rail.y_m - self.nominal_radius_m * phi,
+            z_m: rail.z_m - side.sign() * RAIL_HEAD_CENTRE_Y_M * phi,
+            ..*rail
+        };
+        let pose = WheelsetPose {
+            lateral_m: motion.y_m,
+            vertical_m: motion.z_m,
+            roll_rad: motion.roll_rad - phi,
+        };
+        (geometric, pose)
+    }
+
     /// The smallest vertical gap [m] (negative: an approach) of the wheel on
     /// `side` of a wheelset in `motion` over a rail in `rail` at `s_m`: the
     /// main point of the contact table of each station in use there, blended
@@ -490,15 +514,10 @@ impl WheelRailModel {
         motion: &WheelsetMotion,
         rail: &RailMotion,
     ) -> Option<f64> {
-        let phi = rail.roll_rad;
-        let pose = WheelsetPose {
-            lateral_m: motion.y_m,
-            vertical_m: motion.z_m,
-            roll_rad: motion.roll_rad - phi,
-        };
+        let (geometric, pose) = self.geometric_frame(side, motion, rail);
         let rail_d = RailDisplacement {
-            lateral_m: rail.y_m - self.nominal_radius_m * phi,
-            vertical_m: rail.z_m - side.sign() * RAIL_HEAD_CENTRE_Y_M * phi,
+            lateral_m: geometric.y_m,
+            vertical_m: geometric.z_m,
         };
         let gap = |k: usize| {
             self.rails
@@ -590,21 +609,9 @@ impl WheelRailModel {
         table: Option<&mut FastsimTable>,
         out: &mut WheelForces,
     ) -> Result<(), ContactError> {
-        // The rail's roll φ about its head's top: for the geometry, the
-        // wheelset rolled by −φ about that point over an unrolled rail (its
-        // centre moves laterally by r0 φ, vertically by y_head φ).
         let phi = rail.roll_rad;
-        let geometric = RailMotion {
-            y_m: rail.y_m - self.nominal_radius_m * phi,
-            z_m: rail.z_m - side.sign() * RAIL_HEAD_CENTRE_Y_M * phi,
-            ..*rail
-        };
+        let (geometric, pose) = self.geometric_frame(side, motion, rail);
         let rail = &geometric;
-        let pose = WheelsetPose {
-            lateral_m: motion.y_m,
-            vertical_m: motion.z_m,
-            roll_rad: motion.roll_rad - phi,
-        };
         let rail_d = RailDisplacement {
             lateral_m: rail.y_m,
             vertical_m: rail.z_m,
