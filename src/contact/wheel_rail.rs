@@ -452,25 +452,37 @@ pub enum ContactError {
     Kalker(String),
 }
 
+/// The vertical gap [m] of the main point of `station`'s contact table for
+/// the wheel on `side` at `pose` over a rail displaced by `rail_d` (`None`
+/// where the table has no point): the static solve's starting points.
+fn table_gap_m(
+    station: &StationContact,
+    side: Side,
+    pose: &WheelsetPose,
+    rail_d: &RailDisplacement,
+) -> Option<f64> {
+    station
+        .table
+        .lookup(side, pose, rail_d, 0.0)
+        .main()
+        .map(|p| p.vertical_gap_m)
+}
+
 impl WheelRailModel {
     /// The larger of the two wheels' smallest vertical gaps of a centred
     /// wheelset on undisplaced rails at the first cross section: how far a
     /// wheelset must be lowered from its nominal height to touch both rails.
     pub fn nominal_gap_m(&self) -> f64 {
-        use crate::contact::geometry::{RailDisplacement, WheelsetPose};
+        let station = self.rails.station(0);
         [Side::Left, Side::Right]
             .map(|side| {
-                self.rails
-                    .station(0)
-                    .table
-                    .lookup(
-                        side,
-                        &WheelsetPose::default(),
-                        &RailDisplacement::default(),
-                        0.0,
-                    )
-                    .main()
-                    .map_or(0.0, |p| p.vertical_gap_m)
+                table_gap_m(
+                    station,
+                    side,
+                    &WheelsetPose::default(),
+                    &RailDisplacement::default(),
+                )
+                .unwrap_or(0.0)
             })
             .into_iter()
             .fold(f64::NEG_INFINITY, f64::max)
@@ -519,14 +531,7 @@ impl WheelRailModel {
             lateral_m: geometric.y_m,
             vertical_m: geometric.z_m,
         };
-        let gap = |k: usize| {
-            self.rails
-                .contact(k)
-                .table
-                .lookup(side, &pose, &rail_d, 0.0)
-                .main()
-                .map(|p| p.vertical_gap_m)
-        };
+        let gap = |k: usize| table_gap_m(self.rails.contact(k), side, &pose, &rail_d);
         match self.rails.at(s_m) {
             Blend::One(k) => gap(k),
             Blend::Two(a, b, w) => Some((1.0 - w) * gap(a)? + w * gap(b)?),

@@ -19,8 +19,9 @@ use super::equilibrium::{self, Equilibrium, EquilibriumError, JacobianPattern};
 use super::track_model::{ImplicitContext, RailLoad, TrackModel};
 use crate::contact::wheel_rail::{ContactError, ContactMemory, WheelForces, WheelRailModel};
 
-/// How far [`VehicleOnTrack::seated_guess`] puts each wheel into its rail's
-/// gap [m], as [`VehicleOnTrack::initial_guess`] puts it into the nominal gap.
+/// How far [`VehicleOnTrack::initial_guess`] puts the wheels into the
+/// nominal gap, and [`VehicleOnTrack::seated_guess`] each wheel into its
+/// own rail's gap [m].
 const SEATED_APPROACH_M: f64 = 1e-4;
 /// Newton iterations of the seating of one wheelset (the gaps are near
 /// linear in its height and roll: two or three suffice).
@@ -175,7 +176,7 @@ impl VehicleOnTrack {
                 .map(|r| r.z_m)
                 .fold(0.0, f64::min);
             if let Some(d) = self.vehicle.dof(w, slot::Z) {
-                x[d] = rail_z - gap - 1e-4;
+                x[d] = rail_z - gap - SEATED_APPROACH_M;
             }
         }
         onto_irregular_rails(&self.vehicle, self.irregularity.as_deref(), s0, &mut x);
