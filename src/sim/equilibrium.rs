@@ -17,7 +17,7 @@ const MAX_STEP: f64 = 1e-3;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EquilibriumError {
     /// Newton's method did not converge.
-    #[error("static equilibrium not found after {iterations} iterations (largest residual force {residual_n:.3e} N at {dof_name})")]
+    #[error("static equilibrium not found after {iterations} iterations (largest residual force {residual_n:.3e} N at {dof_name}){context}")]
     NoConvergence {
         /// Iterations made.
         iterations: usize,
@@ -27,6 +27,9 @@ pub enum EquilibriumError {
         dof: usize,
         /// Its name, e.g. `wheelset_4.y`.
         dof_name: String,
+        /// What the system adds to the message (where its bodies stand),
+        /// empty or starting with a separator.
+        context: String,
     },
     /// The Jacobian was singular.
     #[error("static equilibrium: the stiffness is singular")]
@@ -126,6 +129,7 @@ pub fn solve<D: Dynamics>(
                 residual_n: res,
                 dof,
                 dof_name: system.dof_name(dof),
+                context: String::new(),
             });
         }
         let step = newton_step(&mut lu, &jac, &f)?;

@@ -256,17 +256,45 @@ impl VehicleOnTrack {
 
     /// The static equilibrium at t = 0, forces converged to `tolerance` [N].
     /// Solved from [`Self::initial_guess`]; where Newton's method does not
-    /// converge from there, once more from [`Self::seated_guess`] (the
-    /// first attempt's error is returned if that fails too).
+    /// converge from there, once more from [`Self::seated_guess`]. If that
+    /// fails too, the error is the attempt that came closer (the smaller
+    /// residual), with where the wheelsets stand.
     pub fn equilibrium(&mut self, tolerance: f64) -> Result<Equilibrium, EquilibriumError> {
         let guess = self.initial_guess();
-        match self.equilibrium_from(&guess, tolerance) {
-            Err(first @ EquilibriumError::NoConvergence { .. }) => {
-                let seated = self.seated_guess();
-                self.equilibrium_from(&seated, tolerance).map_err(|_| first)
-            }
-            found => found,
+        let first = match self.equilibrium_from(&guess, tolerance) {
+            Err(first @ EquilibriumError::NoConvergence { .. }) => first,
+            found => return found,
+        };
+        let seated = self.seated_guess();
+        let second = match self.equilibrium_from(&seated, tolerance) {
+            Err(second @ EquilibriumError::NoConvergence { .. }) => second,
+            Err(_) => first.clone(),
+            found => return found,
+        };
+        let residual = |e: &EquilibriumError| match e {
+            EquilibriumError::NoConvergence { residual_n, .. } => *residual_n,
+            EquilibriumError::Singular => f64::INFINITY,
+        };
+        let mut closer = if residual(&second) < residual(&first) {
+            second
+        } else {
+            first
+        };
+        if let EquilibriumError::NoConvergence { context, .. } = &mut closer {
+            let at: Vec<String> = self
+                .wheelset_positions_m(self.position_s_m(0.0))
+                .iter()
+                .map(|s| format!("{s:.2}"))
+                .collect();
+            *context = format!(
+                ", from either starting point, with the wheelsets at s = {} m; a start with \
+                 a wheelset where a crossing's wing rail hands its load to the nose may have \
+                 none (docs/model.md, \"The static equilibrium's second starting point\"): \
+                 move run.start_s_m",
+                at.join(", ")
+            );
         }
+        Err(closer)
     }
 
     /// The static equilibrium at t = 0 solved from `guess`.

@@ -3,6 +3,7 @@
 //! second starting point").
 
 use trackdyn::scenario;
+use trackdyn::sim::equilibrium::EquilibriumError;
 use trackdyn::sim::{build, run};
 use trackdyn::vehicle::GRAVITY_M_S2;
 
@@ -63,4 +64,49 @@ fn the_turnout_run_from_56_m_finds_its_static_equilibrium() {
             "wheel {k}: {qk} N of {wheel_load_n} N"
         );
     }
+}
+
+/// The shipped coupled turnout started at s = 95.5 m, its leading wheelset
+/// at 106.3 m on the crossing's wing rail where its load passes to the nose:
+/// neither starting point converges (docs/model.md, "The static
+/// equilibrium's second starting point": from the first guess 1.0e6 N are
+/// left after 200 iterations, from the seated one 1.8e4 N). The error is the
+/// closer attempt's and says where the wheelsets stand, so that a user can
+/// move the start. When this start converges, this test is to become one
+/// like the 56 m one above.
+#[test]
+fn a_start_without_static_equilibrium_reports_the_closer_attempt_and_where_the_wheelsets_stand() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = copy_with(
+        dir.path(),
+        "paper_turnout_diverging_80kmh_coupled.json",
+        |doc| {
+            doc["run"]["start_s_m"] = serde_json::json!(95.5);
+            doc["run"]["duration_s"] = serde_json::json!(0.01);
+        },
+    );
+    let loaded = scenario::load(&path).unwrap();
+    let mut setup = build::build(&loaded).unwrap();
+    let Err(run::RunError::Equilibrium(error)) = run::prepare(&mut setup) else {
+        panic!("the start at 95.5 m found an equilibrium: update docs/model.md and this test");
+    };
+    let EquilibriumError::NoConvergence {
+        residual_n,
+        ref dof_name,
+        ..
+    } = error
+    else {
+        panic!("{error}");
+    };
+    // The seated attempt's residual, not the first guess's 1.0e6 N.
+    assert!(residual_n < 1e5, "{error}");
+    assert!(dof_name.starts_with("wheelset_"), "{error}");
+    // The wheelsets' places: the carbody at 95.5 m and the wheelsets of
+    // scenarios/vehicles/manchester_benchmark.json at ±(9.5 ± 1.28) m.
+    let message = error.to_string();
+    assert!(
+        message.contains("with the wheelsets at s = 106.28, 103.72, 87.28, 84.72 m")
+            && message.contains("run.start_s_m"),
+        "{message}"
+    );
 }
