@@ -150,6 +150,8 @@ struct Unknowns<'a> {
     implicit: Vec<bool>,
     /// The system's `negligible_motion` of each DOF [m or rad].
     motion_limit: Vec<f64>,
+    /// Whether the step limit holds the DOF (`Dynamics::step_limited`).
+    limited: Vec<bool>,
     pattern: JacobianPattern<'a>,
 }
 
@@ -172,6 +174,7 @@ impl<'a> Unknowns<'a> {
             is_fd,
             implicit: (0..n).map(|i| system.is_implicit(i)).collect(),
             motion_limit: (0..n).map(|i| system.negligible_motion(i)).collect(),
+            limited: (0..n).map(|i| system.step_limited(i)).collect(),
             pattern,
         }
     }
@@ -272,8 +275,9 @@ impl<'a> Unknowns<'a> {
     /// Moves `x, v` along `step` and leaves the forces there in `fp`.
     /// Backtracking on the largest residual keeps Newton inside the region
     /// where the contacts stay closed. Steps are also limited to 1 mm (or
-    /// mrad): the contact forces are stiff and one-sided, and a longer step
-    /// can lift a wheel off.
+    /// mrad) over the DOFs the system names (`Dynamics::step_limited`): the
+    /// contact forces are stiff and one-sided, and a longer step can lift a
+    /// wheel off.
     #[allow(clippy::too_many_arguments)]
     fn line_search<D: Dynamics>(
         &self,
@@ -286,7 +290,7 @@ impl<'a> Unknowns<'a> {
         fp: &mut [f64],
     ) {
         let largest = (0..self.n)
-            .filter(|&j| !self.is_rate[j])
+            .filter(|&j| !self.is_rate[j] && self.limited[j])
             .map(|j| step[j].abs())
             .fold(0.0, f64::max);
         let mut lambda = if largest > MAX_STEP {

@@ -478,6 +478,21 @@ impl Dynamics for VehicleOnTrack {
         }
     }
 
+    /// The wheelsets and the track: the bodies on the suspension (carbody,
+    /// bogies) only meet springs and dampers, whose forces change smoothly
+    /// with their centimetres of sway in a curve. Held to 1 mm with the
+    /// rest, that sway took the whole step down to 2 % and the static solve
+    /// dozens of iterations more in the turnout's curve.
+    fn step_limited(&self, dof: usize) -> bool {
+        let nv = self.vehicle.dof_count();
+        dof >= nv
+            || self
+                .vehicle
+                .wheelsets()
+                .iter()
+                .any(|&w| (0..6).any(|s| self.vehicle.dof(w, s) == Some(dof)))
+    }
+
     fn has_implicit_dofs(&self) -> bool {
         self.track.has_implicit_dofs()
     }

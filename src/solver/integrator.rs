@@ -59,6 +59,13 @@ pub trait Dynamics {
     fn negligible_motion(&self, _dof: usize) -> f64 {
         1e-7
     }
+    /// Whether a static solve's step limit (1 mm or mrad) holds DOF `dof`:
+    /// the DOFs whose forces are stiff and one-sided (a wheelset on its
+    /// contacts, the rails under it), which a longer step can lift off.
+    /// Every DOF by default.
+    fn step_limited(&self, _dof: usize) -> bool {
+        true
+    }
     /// Whether any DOF is implicit (then [`Self::advance_implicit`] is
     /// called every step).
     fn has_implicit_dofs(&self) -> bool {

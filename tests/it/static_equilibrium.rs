@@ -18,12 +18,33 @@ use crate::util::copy_with;
 /// tolerance and the wheels carry the vehicle's weight.
 #[test]
 fn the_turnout_run_from_56_m_finds_its_static_equilibrium() {
+    let iterations = balanced_start_of_the_turnout_at(56.0);
+    eprintln!("56 m: {iterations} iterations");
+}
+
+/// The shipped coupled turnout started at s = 80 m, every wheelset in the
+/// diverging route's 760 m curve: the carbody sways about 4.5 cm on its
+/// secondary suspension there. With the static solve's 1 mm step limit
+/// over every DOF that sway took the whole step down to 2 % and the solve
+/// 48 iterations (main at c0ec82c); the limit holds the wheelsets and the
+/// track only (`Dynamics::step_limited`), and the solve takes 6.
+#[test]
+fn the_turnout_run_in_its_curve_finds_its_static_equilibrium_without_crawling() {
+    let iterations = balanced_start_of_the_turnout_at(80.0);
+    assert!(iterations <= 12, "{iterations} iterations");
+}
+
+/// Builds the shipped coupled turnout started at `start_s_m`, solves its
+/// static equilibrium and checks it: the forces balance to the run's
+/// tolerance and the wheels carry the vehicle's weight, each near its
+/// static load. Returns Newton's iterations.
+fn balanced_start_of_the_turnout_at(start_s_m: f64) -> usize {
     let dir = tempfile::tempdir().unwrap();
     let path = copy_with(
         dir.path(),
         "paper_turnout_diverging_80kmh_coupled.json",
         |doc| {
-            doc["run"]["start_s_m"] = serde_json::json!(56.0);
+            doc["run"]["start_s_m"] = serde_json::json!(start_s_m);
             doc["run"]["duration_s"] = serde_json::json!(0.01);
         },
     );
@@ -33,11 +54,13 @@ fn the_turnout_run_from_56_m_finds_its_static_equilibrium() {
     let sys = &setup.system;
     // The run's tolerance (`run::prepare`) is 1e-6 of the static wheel
     // load, or every remaining force moving its DOF by less than 0.1 µm
-    // through the DOF's own stiffness (`equilibrium::Unknowns::negligible`):
-    // 1.5 N left here. The first guess starts at 7.1e5 N.
+    // through the DOF's own stiffness (`equilibrium::Unknowns::negligible`),
+    // which lets a few N or N m remain: 1.5 left at 56 m (whose first guess
+    // starts at 7.1e5 N), 6.8 at 80 m. A thousandth of a wheel's load
+    // (56 N) is far below both guesses' forces and above those.
     let wheel_load_n = sys.vehicle.static_wheel_load_n();
     assert!(
-        start.equilibrium.residual < 1e-4 * wheel_load_n,
+        start.equilibrium.residual < 1e-3 * wheel_load_n,
         "{} N",
         start.equilibrium.residual
     );
@@ -56,14 +79,16 @@ fn the_turnout_run_from_56_m_finds_its_static_equilibrium() {
         (sum - weight_n).abs() < 1e-3 * weight_n,
         "{sum} vs {weight_n}"
     );
-    // Every wheel in contact and near its static load: the neighbouring
-    // start at 57 m, which converged before, has Q of 52 to 57 kN.
+    // Every wheel in contact and near its static load: the start at 57 m,
+    // which converged before the second starting point, has Q of 52 to
+    // 57 kN.
     for (k, qk) in q.iter().enumerate() {
         assert!(
             (0.7 * wheel_load_n..1.3 * wheel_load_n).contains(qk),
             "wheel {k}: {qk} N of {wheel_load_n} N"
         );
     }
+    start.equilibrium.iterations
 }
 
 /// The shipped coupled turnout started at s = 95.5 m, its leading wheelset
