@@ -28,6 +28,16 @@ const SEATED_APPROACH_M: f64 = 1e-4;
 const SEATING_ITERATIONS: usize = 8;
 /// Finite-difference probe of the seating's Jacobian [m or rad].
 const SEATING_PROBE: f64 = 1e-6;
+/// Newton iterations the static solve allows from one starting point.
+const MAX_ITERATIONS: usize = 200;
+/// Iterations allowed from the first guess before the seated one is tried.
+/// Of the shipped coupled turnout's starts every 0.5 m from 15 to 105 m,
+/// the first guess converges from all but six in at most 30 iterations,
+/// from 57.0 m in 147 and from 75.0 m in 63 (the seated guess there in 8
+/// and 34; docs/model.md, "The static solve's attempts"): a first attempt
+/// still short of its balance after 40 is crawling or lost, and the seated
+/// one is tried before the first goes on.
+const FIRST_ATTEMPT_ITERATIONS: usize = 40;
 
 /// Why a force evaluation failed: the first wheel that failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -255,22 +265,29 @@ impl VehicleOnTrack {
     }
 
     /// The static equilibrium at t = 0, forces converged to `tolerance` [N].
-    /// Solved from [`Self::initial_guess`]; where Newton's method does not
-    /// converge from there, once more from [`Self::seated_guess`]. If that
-    /// fails too, the error is the attempt that came closer (the smaller
-    /// residual), with where the wheelsets stand.
+    /// Solved from [`Self::initial_guess`]; where Newton's method has not
+    /// converged from there within [`FIRST_ATTEMPT_ITERATIONS`], from
+    /// [`Self::seated_guess`], and where that fails too, from the first
+    /// guess once more with every iteration allowed. If all fail, the error
+    /// is the attempt that came closer (the smaller residual), with where
+    /// the wheelsets stand.
     pub fn equilibrium(&mut self, tolerance: f64) -> Result<Equilibrium, EquilibriumError> {
         let guess = self.initial_guess();
-        let first = match self.equilibrium_from(&guess, tolerance) {
+        match self.equilibrium_from(&guess, tolerance, FIRST_ATTEMPT_ITERATIONS) {
+            Err(EquilibriumError::NoConvergence { .. }) => {}
+            found => return found,
+        }
+        let seated = self.seated_guess();
+        let second = match self.equilibrium_from(&seated, tolerance, MAX_ITERATIONS) {
+            Err(second @ EquilibriumError::NoConvergence { .. }) => Some(second),
+            Err(_) => None,
+            found => return found,
+        };
+        let first = match self.equilibrium_from(&guess, tolerance, MAX_ITERATIONS) {
             Err(first @ EquilibriumError::NoConvergence { .. }) => first,
             found => return found,
         };
-        let seated = self.seated_guess();
-        let second = match self.equilibrium_from(&seated, tolerance) {
-            Err(second @ EquilibriumError::NoConvergence { .. }) => second,
-            Err(_) => first.clone(),
-            found => return found,
-        };
+        let second = second.unwrap_or_else(|| first.clone());
         let residual = |e: &EquilibriumError| match e {
             EquilibriumError::NoConvergence { residual_n, .. } => *residual_n,
             EquilibriumError::Singular => f64::INFINITY,
@@ -302,6 +319,7 @@ impl VehicleOnTrack {
         &mut self,
         guess: &[f64],
         tolerance: f64,
+        max_iterations: usize,
     ) -> Result<Equilibrium, EquilibriumError> {
         let rates = self.rate_unknowns();
         let nv = self.vehicle.dof_count();
@@ -322,7 +340,7 @@ impl VehicleOnTrack {
                 &rates,
                 JacobianPattern::Full,
                 tolerance,
-                200,
+                max_iterations,
             ),
             Some(linear) => {
                 let at = self.wheelset_positions_m(self.position_s_m(0.0));
@@ -334,7 +352,7 @@ impl VehicleOnTrack {
                     linear: &linear,
                     fd_columns: &fd_columns,
                 };
-                equilibrium::solve(self, 0.0, guess, &rates, pattern, tolerance, 200)
+                equilibrium::solve(self, 0.0, guess, &rates, pattern, tolerance, max_iterations)
             }
         }
     }

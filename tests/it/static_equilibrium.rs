@@ -34,22 +34,22 @@ fn the_turnout_run_in_its_curve_finds_its_static_equilibrium_without_crawling() 
     assert!(iterations <= 12, "{iterations} iterations");
 }
 
+/// The shipped coupled turnout started at s = 57 m: from the first guess
+/// Newton crawls to its balance in 147 iterations (main at 8d9e995); the
+/// seated guess, tried after 40, converges in 8 (docs/model.md, "The
+/// static solve's attempts").
+#[test]
+fn a_crawling_first_attempt_gives_way_to_the_seated_guess() {
+    let iterations = balanced_start_of_the_turnout_at(57.0);
+    assert!(iterations <= 12, "{iterations} iterations");
+}
+
 /// Builds the shipped coupled turnout started at `start_s_m`, solves its
 /// static equilibrium and checks it: the forces balance to the run's
 /// tolerance and the wheels carry the vehicle's weight, each near its
 /// static load. Returns Newton's iterations.
 fn balanced_start_of_the_turnout_at(start_s_m: f64) -> usize {
-    let dir = tempfile::tempdir().unwrap();
-    let path = copy_with(
-        dir.path(),
-        "paper_turnout_diverging_80kmh_coupled.json",
-        |doc| {
-            doc["run"]["start_s_m"] = serde_json::json!(start_s_m);
-            doc["run"]["duration_s"] = serde_json::json!(0.01);
-        },
-    );
-    let loaded = scenario::load(&path).unwrap();
-    let mut setup = build::build(&loaded).unwrap();
+    let mut setup = turnout_from(start_s_m);
     let start = run::prepare(&mut setup).unwrap();
     let sys = &setup.system;
     // The run's tolerance (`run::prepare`) is 1e-6 of the static wheel
@@ -101,17 +101,7 @@ fn balanced_start_of_the_turnout_at(start_s_m: f64) -> usize {
 /// like the 56 m one above.
 #[test]
 fn a_start_without_static_equilibrium_reports_the_closer_attempt_and_where_the_wheelsets_stand() {
-    let dir = tempfile::tempdir().unwrap();
-    let path = copy_with(
-        dir.path(),
-        "paper_turnout_diverging_80kmh_coupled.json",
-        |doc| {
-            doc["run"]["start_s_m"] = serde_json::json!(95.5);
-            doc["run"]["duration_s"] = serde_json::json!(0.01);
-        },
-    );
-    let loaded = scenario::load(&path).unwrap();
-    let mut setup = build::build(&loaded).unwrap();
+    let mut setup = turnout_from(95.5);
     let Err(run::RunError::Equilibrium(error)) = run::prepare(&mut setup) else {
         panic!("the start at 95.5 m found an equilibrium: update docs/model.md and this test");
     };
@@ -134,4 +124,19 @@ fn a_start_without_static_equilibrium_reports_the_closer_attempt_and_where_the_w
             && message.contains("run.start_s_m"),
         "{message}"
     );
+}
+
+/// The shipped coupled turnout's model, started at `start_s_m` for 0.01 s.
+fn turnout_from(start_s_m: f64) -> build::RunSetup {
+    let dir = tempfile::tempdir().unwrap();
+    let path = copy_with(
+        dir.path(),
+        "paper_turnout_diverging_80kmh_coupled.json",
+        |doc| {
+            doc["run"]["start_s_m"] = serde_json::json!(start_s_m);
+            doc["run"]["duration_s"] = serde_json::json!(0.01);
+        },
+    );
+    let loaded = scenario::load(&path).unwrap();
+    build::build(&loaded).unwrap()
 }
