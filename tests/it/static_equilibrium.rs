@@ -95,7 +95,7 @@ fn balanced_start_of_the_turnout_at(start_s_m: f64) -> usize {
 /// at 106.3 m on the crossing's wing rail where its load passes to the nose:
 /// neither starting point converges (docs/model.md, "The static
 /// equilibrium's second starting point": from the first guess 1.0e6 N are
-/// left after 200 iterations, from the seated one 1.8e4 N). The error is the
+/// left after 200 iterations, from the seated one 2.3e4 N). The error is the
 /// closer attempt's and says where the wheelsets stand, so that a user can
 /// move the start. When this start converges, this test is to become one
 /// like the 56 m one above.
