@@ -138,6 +138,16 @@ pub struct RailMotion {
     pub roll_rate_rad_s: f64,
 }
 
+impl RailMotion {
+    /// Its displacement, as the contact geometry takes it.
+    pub fn displacement(&self) -> RailDisplacement {
+        RailDisplacement {
+            lateral_m: self.y_m,
+            vertical_m: self.z_m,
+        }
+    }
+}
+
 /// Lateral distance of a rail head's centreline from the track's
 /// centreline [m]: half the 1435 mm gauge plus half 60E1's 72 mm head
 /// (EN 13674-1). The rail's roll turns the head about this line's top
@@ -527,10 +537,7 @@ impl WheelRailModel {
         rail: &RailMotion,
     ) -> Option<f64> {
         let (geometric, pose) = self.geometric_frame(side, motion, rail);
-        let rail_d = RailDisplacement {
-            lateral_m: geometric.y_m,
-            vertical_m: geometric.z_m,
-        };
+        let rail_d = geometric.displacement();
         let gap = |k: usize| table_gap_m(self.rails.contact(k), side, &pose, &rail_d);
         match self.rails.at(s_m) {
             Blend::One(k) => gap(k),
@@ -617,10 +624,7 @@ impl WheelRailModel {
         let phi = rail.roll_rad;
         let (geometric, pose) = self.geometric_frame(side, motion, rail);
         let rail = &geometric;
-        let rail_d = RailDisplacement {
-            lateral_m: rail.y_m,
-            vertical_m: rail.z_m,
-        };
+        let rail_d = rail.displacement();
         let relative = WheelsetPose {
             lateral_m: motion.y_m - rail.y_m,
             vertical_m: motion.z_m - rail.z_m,

@@ -278,24 +278,19 @@ impl VehicleOnTrack {
             found => return found,
         }
         let seated = self.seated_guess();
-        let second = match self.equilibrium_from(&seated, tolerance, MAX_ITERATIONS) {
-            Err(second @ EquilibriumError::NoConvergence { .. }) => Some(second),
+        let seated_residual = match self.equilibrium_from(&seated, tolerance, MAX_ITERATIONS) {
+            Err(e @ EquilibriumError::NoConvergence { residual_n, .. }) => Some((e, residual_n)),
             Err(_) => None,
             found => return found,
         };
-        let first = match self.equilibrium_from(&guess, tolerance, MAX_ITERATIONS) {
-            Err(first @ EquilibriumError::NoConvergence { .. }) => first,
+        let mut closer = match self.equilibrium_from(&guess, tolerance, MAX_ITERATIONS) {
+            Err(first @ EquilibriumError::NoConvergence { residual_n, .. }) => {
+                match seated_residual {
+                    Some((second, r)) if r < residual_n => second,
+                    _ => first,
+                }
+            }
             found => return found,
-        };
-        let second = second.unwrap_or_else(|| first.clone());
-        let residual = |e: &EquilibriumError| match e {
-            EquilibriumError::NoConvergence { residual_n, .. } => *residual_n,
-            EquilibriumError::Singular => f64::INFINITY,
-        };
-        let mut closer = if residual(&second) < residual(&first) {
-            second
-        } else {
-            first
         };
         if let EquilibriumError::NoConvergence { context, .. } = &mut closer {
             let at: Vec<String> = self
