@@ -715,7 +715,7 @@ mod search;
 pub(crate) use search::golden_section_minimum;
 pub use search::{
     fitted_gap_minimum, fitted_gap_minimum_from, gap_minimum, gap_ridge, gap_ridge_sampled,
-    sample_place,
+    sample_place, LastMinima,
 };
 
 mod table;

@@ -47,7 +47,7 @@ use crate::contact::along_track::{
 use crate::contact::fastsim::Creepages;
 use crate::contact::fastsim_table::FastsimTable;
 use crate::contact::geometry::{
-    gap_ridge_sampled, sample_place, ContactGeometry, ContactPoint, RailDisplacement,
+    gap_ridge_sampled, sample_place, ContactGeometry, ContactPoint, LastMinima, RailDisplacement,
     RailPieceKind, RolledPose, Side, WheelsetPose, MAX_POINTS, SEED_CAPACITY,
 };
 use crate::contact::hertz::{CombinedMaterial, HertzGeometry, NormalModel};
@@ -187,6 +187,9 @@ struct HertzBank {
     /// The distinct cross section the slots are of.
     section: Option<usize>,
     slots: [Option<(f64, f64, HertzGeometry)>; MAX_FORCE_POINTS],
+    /// On plain track, the minima the wheel's last search on the section
+    /// ended at, the starts of its next.
+    last_minima: LastMinima,
 }
 
 impl HertzCache {
@@ -634,8 +637,17 @@ impl WheelRailModel {
         if self.rails.station_count() == 1 {
             // Plain track: the table's points (on its fine default grid).
             let section = self.rails.contact(0);
-            let (n, out_of_table) =
-                self.station_candidates(section, 0, side, &pose, &rail_d, &relative, &mut cands);
+            let bank = cache.bank(0, None);
+            let (n, out_of_table) = self.station_candidates(
+                section,
+                0,
+                side,
+                &pose,
+                &rail_d,
+                &relative,
+                &mut bank.last_minima,
+                &mut cands,
+            );
             return self.candidate_forces(
                 &mut cands[..n],
                 [section, section],
@@ -646,7 +658,7 @@ impl WheelRailModel {
                 rail,
                 speed_m_s,
                 curvature_1_per_m,
-                cache.bank(0, None),
+                bank,
                 table,
                 out,
             );
@@ -725,7 +737,8 @@ impl WheelRailModel {
     /// [`crate::contact::geometry::ContactGeometry::contacts_from_seeds`]), so that they are
     /// continuous through the table's cells; `slot` 0 or 1 says which of a
     /// blend's two stations it is. Returns the count and whether the pose
-    /// left the table.
+    /// left the table. `last`: the minima of this wheel's previous search
+    /// on the section, the starts of this one's.
     #[allow(clippy::too_many_arguments)]
     fn station_candidates(
         &self,
@@ -735,6 +748,7 @@ impl WheelRailModel {
         pose: &WheelsetPose,
         rail_d: &RailDisplacement,
         relative: &WheelsetPose,
+        last: &mut LastMinima,
         out: &mut [Candidate],
     ) -> (usize, bool) {
         let mut seeds = [ContactPoint::default(); SEED_CAPACITY];
@@ -744,6 +758,7 @@ impl WheelRailModel {
             relative,
             &seeds[..n_seeds],
             self.gap_threshold_m,
+            last,
         );
         let mut count = 0;
         for p in contacts.points() {

@@ -19,12 +19,16 @@ pub(super) struct SearchScratch {
 /// no step longer than the direct search's sampling step
 /// ([`SEARCH_STEP_M`]), finer than any minimum is wide, so that none is
 /// stepped over, until a sign change of `g'` brackets a minimum; inside the
-/// bracket a Newton step that leaves it is replaced by bisection. The result is a true local minimum (`g'` changes
-/// from negative to positive there) placed within [`MINIMUM_TOLERANCE_M`],
-/// with its gap; `None` when the descent leaves the profiles or does not
-/// converge. From a table point a cell away it takes two to four
-/// evaluations.
-pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<(f64, f64)> {
+/// bracket a Newton step that leaves it is replaced by bisection. The result is the place of a true local minimum (`g'` changes
+/// from negative to positive there) within [`MINIMUM_TOLERANCE_M`];
+/// `None` when the descent leaves the profiles or does not converge. The
+/// gap there is not evaluated: the caller evaluates the point's
+/// properties at the place anyway ([`ContactGeometry::point_at`], `None`
+/// off the profiles), so the last step, shorter than the tolerance, is
+/// taken without an evaluation of its own (a third of the evaluations of
+/// a descent from the last minimum). From a table point a cell away it
+/// takes two to four evaluations.
+pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<f64> {
     const MAX_ITERATIONS: usize = 100;
     let (mut u, mut d) = (u0, f(u0)?);
     // g' < 0 at `lo`, > 0 at `hi`.
@@ -35,11 +39,11 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
         } else if d[1] > 0.0 {
             hi = u;
         } else {
-            return (d[2] >= 0.0).then_some((u, d[0]));
+            return (d[2] >= 0.0).then_some(u);
         }
         let bracketed = lo.is_finite() && hi.is_finite();
         if bracketed && hi - lo <= MINIMUM_TOLERANCE_M {
-            return Some((u, d[0]));
+            return Some(u);
         }
         let downhill = -d[1].signum();
         let newton = -d[1] / d[2];
@@ -52,8 +56,7 @@ pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Optio
             step = 0.5 * (lo + hi) - u;
         }
         if step.abs() <= MINIMUM_TOLERANCE_M {
-            let next = u + step;
-            return f(next).map(|e| (next, e[0]));
+            return Some(u + step);
         }
         (u, d) = step_on_profiles(&mut f, u, step)?;
     }
@@ -586,25 +589,46 @@ impl ContactGeometry {
     /// properties evaluated at the minimum as the direct search does. The
     /// points are then the exact minima of the gap near the seeds, so they
     /// are continuous in the pose wherever the minima are.
+    ///
+    /// `last` holds the minima this wheel's previous search ended at (its
+    /// last call), and takes this call's. A seed whose nearest last
+    /// minimum is on its rail piece, within [`MATCH_DISTANCE_M`] (the
+    /// table's own "one point"), and has no nearer seed, descends from that
+    /// minimum instead of from itself: between two calls the minimum moves
+    /// by micrometres where the seed, a bilinear mean of the cell's nodes'
+    /// points, lies up to millimetres from it (on the straight moving-mass
+    /// run 7.3 evaluations a seed from the seeds, three from the last
+    /// minima). Each last minimum starts one seed at most, and a seed
+    /// without one (a minimum newborn at the pose) starts from itself, so
+    /// every seed still has its descent. The minimum is the same to within
+    /// [`MINIMUM_TOLERANCE_M`] as the seed's own descent finds, unless
+    /// another minimum lies between the seed and the last one (then each
+    /// start finds a true minimum, the nearer one downhill). Should the
+    /// warm descent leave the profiles, the seed's own is taken.
     pub fn contacts_from_seeds(
         &self,
         side: Side,
         pose: &WheelsetPose,
         seeds: &[ContactPoint],
         gap_threshold_m: f64,
+        last: &mut LastMinima,
     ) -> WheelContacts {
         let rolled = RolledPose::of(pose);
         let mut found = [ContactPoint::default(); SEED_CAPACITY];
         let mut n = 0;
-        for seed in seeds {
+        for (i, seed) in seeds.iter().enumerate() {
             let k = seed.rail_piece;
             // The intervals of the wheel's and the rail's profile, walked
             // from one step of the search to the next.
             let mut cursors = [usize::MAX; 2];
-            let Some((u, _)) = gap_minimum(
-                |u| self.gap_derivatives(side, &rolled, k, u, &mut cursors),
-                seed.wheel_y_m,
-            ) else {
+            let mut descend = |u0: f64| {
+                gap_minimum(
+                    |u| self.gap_derivatives(side, &rolled, k, u, &mut cursors),
+                    u0,
+                )
+            };
+            let warm = last.start_for(seeds, i).and_then(&mut descend);
+            let Some(u) = warm.or_else(|| descend(seed.wheel_y_m)) else {
                 continue;
             };
             let same = found[..n]
@@ -618,6 +642,49 @@ impl ContactGeometry {
                 n += 1;
             }
         }
+        last.keep(&found[..n]);
         WheelContacts::from_candidates(&mut found[..n], gap_threshold_m)
+    }
+}
+
+/// The minima of the gap one wheel's last search from seeds ended at
+/// ([`ContactGeometry::contacts_from_seeds`]): their rail pieces and wheel
+/// positions [m], the starts of its next search.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LastMinima {
+    minima: [(usize, f64); SEED_CAPACITY],
+    count: usize,
+}
+
+impl LastMinima {
+    /// Where seed `i` of `seeds` descends from instead of its own place:
+    /// the last minimum nearest to it, when that is on its rail piece,
+    /// within [`MATCH_DISTANCE_M`], and no other seed on the piece is nearer
+    /// to that minimum (the lower index first at equal distances), so that
+    /// each last minimum starts one seed at most.
+    pub(super) fn start_for(&self, seeds: &[ContactPoint], i: usize) -> Option<f64> {
+        let seed = &seeds[i];
+        let (piece, m) = self.minima[..self.count].iter().copied().min_by(|a, b| {
+            (a.1 - seed.wheel_y_m)
+                .abs()
+                .total_cmp(&(b.1 - seed.wheel_y_m).abs())
+        })?;
+        let d = (m - seed.wheel_y_m).abs();
+        if piece != seed.rail_piece || d >= MATCH_DISTANCE_M {
+            return None;
+        }
+        let nearer = seeds.iter().enumerate().any(|(j, o)| {
+            let e = (o.wheel_y_m - m).abs();
+            j != i && o.rail_piece == piece && (e < d || (e == d && j < i))
+        });
+        (!nearer).then_some(m)
+    }
+
+    /// Keeps the minima `found` for the next search.
+    pub(super) fn keep(&mut self, found: &[ContactPoint]) {
+        for (slot, p) in self.minima.iter_mut().zip(found) {
+            *slot = (p.rail_piece, p.wheel_y_m);
+        }
+        self.count = found.len().min(SEED_CAPACITY);
     }
 }

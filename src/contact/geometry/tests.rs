@@ -286,3 +286,35 @@ fn table_rows_are_the_direct_search_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn each_last_minimum_starts_the_one_seed_nearest_it_on_its_piece() {
+    let point = |rail_piece: usize, wheel_y_m: f64| ContactPoint {
+        rail_piece,
+        wheel_y_m,
+        ..ContactPoint::default()
+    };
+    let mut last = LastMinima::default();
+    // Nothing kept yet: every seed starts from itself.
+    let seeds = [point(0, 0.0100), point(0, 0.0112), point(1, 0.0100)];
+    assert!((0..3).all(|i| last.start_for(&seeds, i).is_none()));
+    last.keep(&[point(0, 0.0104), point(1, 0.0300)]);
+    // 0.0104 is nearer the first seed (0.4 mm) than the second (0.8 mm):
+    // the first starts there, the second from itself (a minimum newborn
+    // beside the kept one keeps its own descent).
+    assert_eq!(last.start_for(&seeds, 0), Some(0.0104));
+    assert_eq!(last.start_for(&seeds, 1), None);
+    // The third seed's nearest kept minimum, 0.0104, is on another piece,
+    // and the one on its piece is 20 mm away, beyond the table's 3 mm
+    // matching distance.
+    assert_eq!(last.start_for(&seeds, 2), None);
+    // A kept minimum the seed's piece has, within 3 mm, nearest to it.
+    let seeds = [point(1, 0.0280)];
+    assert_eq!(last.start_for(&seeds, 0), Some(0.0300));
+    // At equal distances (1/1024 m either side of 1/128 m, exact in
+    // binary) the lower index takes it.
+    last.keep(&[point(0, 0.0078125)]);
+    let seeds = [point(0, 0.0068359375), point(0, 0.0087890625)];
+    assert_eq!(last.start_for(&seeds, 0), Some(0.0078125));
+    assert_eq!(last.start_for(&seeds, 1), None);
+}
