@@ -163,8 +163,9 @@ pub struct HertzCache {
 }
 
 /// What one run's contact evaluations keep from step to step: every wheel's
-/// Hertz solutions and, when FASTSIM is tabulated, the run's table. Both
-/// track models own one.
+/// Hertz solutions and, on plain track, the contact minima its last search
+/// ended at; when FASTSIM is tabulated, the run's table. Both track models
+/// own one.
 #[derive(Debug, Clone)]
 pub struct ContactMemory {
     hertz: Vec<[HertzCache; 2]>,

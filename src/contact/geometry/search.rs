@@ -19,15 +19,17 @@ pub(super) struct SearchScratch {
 /// no step longer than the direct search's sampling step
 /// ([`SEARCH_STEP_M`]), finer than any minimum is wide, so that none is
 /// stepped over, until a sign change of `g'` brackets a minimum; inside the
-/// bracket a Newton step that leaves it is replaced by bisection. The result is the place of a true local minimum (`g'` changes
-/// from negative to positive there) within [`MINIMUM_TOLERANCE_M`];
-/// `None` when the descent leaves the profiles or does not converge. The
-/// gap there is not evaluated: the caller evaluates the point's
-/// properties at the place anyway ([`ContactGeometry::point_at`], `None`
-/// off the profiles), so the last step, shorter than the tolerance, is
-/// taken without an evaluation of its own (a third of the evaluations of
-/// a descent from the last minimum). From a table point a cell away it
-/// takes two to four evaluations.
+/// bracket a Newton step that leaves it is replaced by bisection. The
+/// result is the place of a true local minimum (`g'` changes from negative
+/// to positive there) within [`MINIMUM_TOLERANCE_M`]; `None` when the
+/// descent leaves the profiles or does not converge. The gap there is not
+/// evaluated: the caller evaluates the point's properties at the place
+/// anyway ([`ContactGeometry::point_at`], `None` off the profiles), so the
+/// last step, shorter than the tolerance, is taken without an evaluation
+/// of its own (on the straight moving-mass run the search's instructions
+/// 94 → 77 million, the same places). Counted there (2026-12-18, before
+/// that last evaluation was saved): 7.3 evaluations from a table's seed,
+/// 3.3 from the wheel's last minimum.
 pub fn gap_minimum(mut f: impl FnMut(f64) -> Option<[f64; 3]>, u0: f64) -> Option<f64> {
     const MAX_ITERATIONS: usize = 100;
     let (mut u, mut d) = (u0, f(u0)?);
@@ -596,9 +598,7 @@ impl ContactGeometry {
     /// table's own "one point"), and has no nearer seed, descends from that
     /// minimum instead of from itself: between two calls the minimum moves
     /// by micrometres where the seed, a bilinear mean of the cell's nodes'
-    /// points, lies up to millimetres from it (on the straight moving-mass
-    /// run 7.3 evaluations a seed from the seeds, three from the last
-    /// minima). Each last minimum starts one seed at most, and a seed
+    /// points, lies up to millimetres from it ([`gap_minimum`]'s counts). Each last minimum starts one seed at most, and a seed
     /// without one (a minimum newborn at the pose) starts from itself, so
     /// every seed still has its descent. The minimum is the same to within
     /// [`MINIMUM_TOLERANCE_M`] as the seed's own descent finds, unless
