@@ -278,18 +278,20 @@ impl VehicleOnTrack {
             found => return found,
         }
         let seated = self.seated_guess();
-        let seated_residual = match self.equilibrium_from(&seated, tolerance, MAX_ITERATIONS) {
-            Err(e @ EquilibriumError::NoConvergence { residual_n, .. }) => Some((e, residual_n)),
+        let second = match self.equilibrium_from(&seated, tolerance, MAX_ITERATIONS) {
+            Err(e @ EquilibriumError::NoConvergence { .. }) => Some(e),
             Err(_) => None,
             found => return found,
         };
         let mut closer = match self.equilibrium_from(&guess, tolerance, MAX_ITERATIONS) {
-            Err(first @ EquilibriumError::NoConvergence { residual_n, .. }) => {
-                match seated_residual {
-                    Some((second, r)) if r < residual_n => second,
-                    _ => first,
+            Err(first @ EquilibriumError::NoConvergence { residual_n, .. }) => match second {
+                Some(second @ EquilibriumError::NoConvergence { residual_n: r, .. })
+                    if r < residual_n =>
+                {
+                    second
                 }
-            }
+                _ => first,
+            },
             found => return found,
         };
         if let EquilibriumError::NoConvergence { context, .. } = &mut closer {

@@ -32,19 +32,22 @@ fn s1002_on_60e1() -> WheelRailModel {
 /// moment over 0.75 m (about half the contact base, so that all three are
 /// forces of one scale) [N].
 fn forces(model: &WheelRailModel, side: Side, m: &WheelsetMotion, rail: &RailMotion) -> [f64; 3] {
-    let f = model
-        .wheel_forces(
-            side,
-            0.0,
-            m,
-            rail,
-            80.0 / 3.6,
-            0.0,
-            &mut HertzCache::default(),
-            None,
-        )
-        .unwrap();
+    let f = wheel_at_80_km_h(model, side, m, rail, &mut HertzCache::default());
     [f.on_wheelset[2], f.on_wheelset[1], f.on_wheelset[3] / 0.75]
+}
+
+/// The wheel's forces at `m` over `rail` at 80 km/h on straight track,
+/// with the contact memory `cache`.
+fn wheel_at_80_km_h(
+    model: &WheelRailModel,
+    side: Side,
+    m: &WheelsetMotion,
+    rail: &RailMotion,
+    cache: &mut HertzCache,
+) -> WheelForces {
+    model
+        .wheel_forces(side, 0.0, m, rail, 80.0 / 3.6, 0.0, cache, None)
+        .unwrap()
 }
 
 /// The largest jump of [`forces`] over `t` in `[0, 1]` of the path
@@ -593,18 +596,7 @@ fn forces_along(
             if !warm {
                 cache = HertzCache::default();
             }
-            model
-                .wheel_forces(
-                    side,
-                    0.0,
-                    m,
-                    &RailMotion::default(),
-                    80.0 / 3.6,
-                    0.0,
-                    &mut cache,
-                    None,
-                )
-                .unwrap()
+            wheel_at_80_km_h(model, side, m, &RailMotion::default(), &mut cache)
         })
         .collect()
 }
